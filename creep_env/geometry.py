@@ -1,0 +1,110 @@
+"""Leg geometry: where each foot may be, in strides (lambda = 1).
+
+The paper's quadruped problem needs no geometry beyond the interference
+constraint (Eq. 50-51). For n >= 6 legs the dimensionless max-min margin is
+unbounded (a longer body always helps), so a body must be fixed: each foot has a
+workspace ``[hip_x - reach, hip_x + reach]`` along the body, in which it must stay
+while on the ground, and a lateral offset ``half_width`` (Eq. 23: left feet at
+``+half_width``, right feet at ``-half_width``).
+
+The default geometry puts the hips of consecutive pairs one stride apart with a
+reach of half a stride, so neighbouring workspaces touch but do not overlap (no
+interference by construction). For the quadruped this is front ``[0, 1]``, hind
+``[-1, 0]``, which contains Eq. 38's optimum for ``beta/2 <= a <= 1 - beta/2`` and
+Eq. 78's gait for every beta.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from creep_env.gait import GaitError
+
+__all__ = ["LegGeometry"]
+
+
+@dataclass(frozen=True, slots=True, init=False)
+class LegGeometry:
+    """Foot workspaces of an n-legged machine, strides.
+
+    Args:
+        hip_x: centre of each foot's workspace along the body, one per leg.
+        reach: half-length of each workspace (a number for all legs, or one per leg).
+        half_width: lateral distance |delta| of every foot from the centre line.
+    """
+
+    hip_x: tuple[float, ...]
+    reach: tuple[float, ...]
+    half_width: float
+
+    def __init__(
+        self, hip_x: Sequence[float], reach: float | Sequence[float], half_width: float = 0.25
+    ) -> None:
+        hips = tuple(float(h) for h in hip_x)
+        n = len(hips)
+        if n < 3:
+            raise GaitError(f"a geometry needs at least 3 legs, hip_x has {n}")
+        reaches = (
+            (float(reach),) * n if isinstance(reach, int | float) else tuple(map(float, reach))
+        )
+        if len(reaches) != n:
+            raise GaitError(f"reach has {len(reaches)} entries, expected {n}")
+        for name, values in (("hip_x", hips), ("reach", reaches), ("half_width", (half_width,))):
+            for i, v in enumerate(values):
+                if not math.isfinite(v):
+                    raise GaitError(f"{name}[{i}] = {v} is not finite")
+        if any(r <= 0.0 for r in reaches):
+            raise GaitError("every reach must be > 0")
+        if not half_width > 0.0:
+            raise GaitError(f"half_width = {half_width} must be > 0")
+        object.__setattr__(self, "hip_x", hips)
+        object.__setattr__(self, "reach", reaches)
+        object.__setattr__(self, "half_width", float(half_width))
+
+    @classmethod
+    def default(cls, n_legs: int, half_width: float = 0.25) -> LegGeometry:
+        """Pairs of hips one stride apart, centred on the COG, reach 1/2 stride."""
+        if n_legs < 4 or n_legs % 2:
+            raise GaitError(f"the default geometry needs an even n_legs >= 4, got {n_legs}")
+        pairs = n_legs // 2
+        hips = [0.5 * (pairs - 1) - k for k in range(pairs) for _ in range(2)]
+        return cls(hips, 0.5, half_width)
+
+    @property
+    def n_legs(self) -> int:
+        """Number of legs."""
+        return len(self.hip_x)
+
+    def workspace(self, leg: int) -> tuple[float, float]:
+        """``(lo, hi)``: the x range leg number ``leg``'s foot may occupy on the ground."""
+        i = leg - 1
+        return self.hip_x[i] - self.reach[i], self.hip_x[i] + self.reach[i]
+
+    def delta(self) -> tuple[float, ...]:
+        """Lateral foot positions (Eq. 23): +half_width left (odd), -half_width right."""
+        return tuple(
+            self.half_width if leg % 2 else -self.half_width for leg in range(1, self.n_legs + 1)
+        )
+
+    def scaled(self, factor: float) -> LegGeometry:
+        """The same body measured in a stride ``1 / factor`` times as long."""
+        return LegGeometry(
+            [h * factor for h in self.hip_x],
+            [r * factor for r in self.reach],
+            self.half_width * factor,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dict: ``hip_x``, ``reach`` (lists), ``half_width``."""
+        return {"hip_x": list(self.hip_x), "reach": list(self.reach), "half_width": self.half_width}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> LegGeometry:
+        """Inverse of ``to_dict``."""
+        unknown = sorted(set(data) - {"hip_x", "reach", "half_width"})
+        if unknown:
+            raise GaitError(f"geometry has unknown key(s) {', '.join(unknown)}")
+        return cls(data["hip_x"], data["reach"], data.get("half_width", 0.25))
