@@ -12,6 +12,7 @@ front to back in pairs (for a quadruped: 1 left front, 2 right front, 3 left hin
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
@@ -77,7 +78,7 @@ def _as_floats(name: str, values: Any, n: int | None) -> tuple[float, ...]:
         raise GaitError(f"{name} must be a list of numbers, got {values!r}")
     out: list[float] = []
     for i, v in enumerate(values):
-        if isinstance(v, bool) or not isinstance(v, int | float) and not hasattr(v, "__float__"):
+        if isinstance(v, bool) or (not isinstance(v, int | float) and not hasattr(v, "__float__")):
             raise GaitError(f"{name}[{i}] must be a number, got {v!r}")
         f = float(v)
         if not math.isfinite(f):
@@ -116,15 +117,19 @@ class GaitFormula:
         phi: Sequence[float],
     ) -> None:
         gamma_t = _as_floats("gamma", gamma, None)
+        delta_t = _as_floats("delta", delta, None)
+        phi_t = _as_floats("phi", phi, None)
         n = len(gamma_t)
-        if n < 3:
-            raise GaitError(f"a gait needs at least 3 legs, gamma has {n}")
         if isinstance(beta, int | float) and not isinstance(beta, bool):
-            beta_t = _as_floats("beta", [beta] * n, n)
+            beta_t = _as_floats("beta", [beta] * n, None)
         else:
-            beta_t = _as_floats("beta", beta, n)
-        delta_t = _as_floats("delta", delta, n)
-        phi_t = _as_floats("phi", phi, n)
+            beta_t = _as_floats("beta", beta, None)
+        lengths = {"beta": len(beta_t), "gamma": n, "delta": len(delta_t), "phi": len(phi_t)}
+        if len(set(lengths.values())) > 1:
+            listed = ", ".join(f"{k} has {v}" for k, v in lengths.items())
+            raise GaitError(f"one entry per leg is needed, but {listed}")
+        if n < 3:
+            raise GaitError(f"a gait needs at least 3 legs, got {n}")
         for i, b in enumerate(beta_t):
             if not 0.0 < b <= 1.0:
                 raise GaitError(f"beta[{i}] = {b} is outside (0, 1]")
@@ -181,7 +186,7 @@ class GaitFormula:
         """Events grouped into instants: events within ``tol`` of each other coincide."""
         evs = self.events()
         groups: list[list[GaitEvent]] = [[evs[0]]]
-        for prev, cur in zip(evs, evs[1:], strict=False):
+        for prev, cur in itertools.pairwise(evs):
             if cur.time - prev.time <= tol:
                 groups[-1].append(cur)
             else:

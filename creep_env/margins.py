@@ -288,9 +288,7 @@ class MarginTrace:
     def critical_times(self) -> tuple[float, ...]:
         """Times at which the cycle's minimum longitudinal margin is reached."""
         lo = self.min_longitudinal
-        return tuple(
-            p.critical_time % 1.0 for p in self.phases if p.min_longitudinal <= lo + 1e-12
-        )
+        return tuple(p.critical_time % 1.0 for p in self.phases if p.min_longitudinal <= lo + 1e-12)
 
     def to_dict(self) -> list[dict[str, object]]:
         """The phases as plain dicts (JSON-ready apart from infinite margins)."""

@@ -69,7 +69,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"creep {args.command}: error: {kind}{message}", file=sys.stderr)
         return 2
     return status
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -81,8 +81,10 @@ def _print_report(rep: dict[str, Any]) -> None:
         f"{k}={'yes' if rep[k] else 'no'}" for k in ("regular", "creeping", "singular")
     )
     print(f"flags               {flags}")
-    inter = "no" if not rep["interference"] else (
-        f"YES: legs {rep['interference_legs']} by {rep['interference_worst']:.6f} strides"
+    inter = (
+        "no"
+        if not rep["interference"]
+        else (f"YES: legs {rep['interference_legs']} by {rep['interference_worst']:.6f} strides")
     )
     print(f"interference        {inter}")
     print(f"margin longitudinal {fmt(rep['margin_longitudinal'])} strides (Def. 10)")
