@@ -22,3 +22,7 @@ __all__ = [
     "min_longitudinal_margin",
     "min_static_margin",
 ]
+
+from creep_env.envs import register_envs as _register_envs
+
+_register_envs()

@@ -1,15 +1,27 @@
 """Batched exact minimum longitudinal margin: many gaits at once, no Python loop per gait.
 
-The same algorithm as ``creep_env.margins.min_longitudinal_margin`` (phases between
-sorted events, support read at each phase's midpoint, phase minimum
-``min(b, -a) - g / 2``), written as array operations over a batch. It agrees with
-the single-gait path to 1e-12 and is what the vector environment and the
-baselines use.
+Two exact paths, chosen per row, both agreeing with
+``creep_env.margins.min_longitudinal_margin`` to rounding (1e-12):
+
+* **Fast path** (the usual case): odd legs on the left (``delta > 0``), even legs on
+  the right (``delta < 0``) and no two events of different legs within a guard band
+  of ``4 * tol + 1e-12``, so that the single path skips no phase. Then the front
+  margin ``b(t)`` only falls while no foot is placed (a lift-off can only shrink
+  the pattern) and the rear margin ``-a(t)`` only falls while no foot is lifted, so
+  the cycle's minimum is the smallest of ``n`` front margins just before the
+  touchdowns and ``n`` rear margins just after the lift-offs (the paper's critical
+  times t1..t8 of Eq. 7-22, for any n). No sorting is needed: each leg's position at
+  each event is ``(event - phi_j) mod 1`` from its touchdown, and a foot off the
+  ground is pushed to a huge negative value instead of being masked.
+* **General path** (any sign pattern, feet on the axis, coincident or nearly
+  coincident events, as in the singular optimum of Eq. 38): the single path's
+  algorithm as array operations (phases between sorted events, support read at
+  each phase's midpoint, phase minimum ``min(b, -a) - g / 2``).
+
+The vector environment and the baselines use this module.
 """
 
 from __future__ import annotations
-
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -19,8 +31,24 @@ from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
 __all__ = ["as_gait_arrays", "batch_min_longitudinal_margin", "gait_arrays"]
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 
 _CHUNK = 4096
+"""Rows per chunk of the fast path: its ~40 working columns then stay in L2 cache."""
+
+_GENERAL_CHUNK = 2048
+
+_BIG = 1e200
+"""Slope of the penalty that pushes a lifted foot's position to -1e188 or lower."""
+
+_INVALID = -1e100
+"""Candidate margins below this came from a pattern that does not straddle the axis."""
+
+_GAMMA_MAX = 1e90
+"""Fast-path rows need ``|gamma|`` below this (so valid and invalid values never mix)."""
+
+_WEIGHT_MIN = 1e-6
+"""Fast-path rows need both weights of every left-right pair above this."""
 
 
 def gait_arrays(gaits: list[GaitFormula]) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -38,50 +66,202 @@ def gait_arrays(gaits: list[GaitFormula]) -> tuple[FloatArray, FloatArray, Float
     )
 
 
-def as_gait_arrays(
-    beta: ArrayLike, gamma: ArrayLike, delta: ArrayLike, phi: ArrayLike, *, validate: bool = True
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Broadcast and check batched gait parameters.
+def _first_bad(name: str, bad: BoolArray, values: FloatArray, what: str) -> GaitError:
+    row, leg = (int(k) for k in np.argwhere(bad)[0])
+    return GaitError(f"{name}[{row}, {leg}] = {values[row, leg]} {what}")
 
-    ``beta`` is a scalar, ``(B,)`` (one regular duty factor per gait) or ``(B, n)``.
-    """
-    g = np.atleast_2d(np.asarray(gamma, dtype=np.float64))
+
+def _broadcast(
+    beta: ArrayLike, gamma: ArrayLike, delta: ArrayLike, phi: ArrayLike, validate: bool
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Broadcast to ``(B, n)`` views (not copies) and check them."""
+    try:
+        g = np.atleast_2d(np.asarray(gamma, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise GaitError("gamma must be an array of numbers") from None
     if g.ndim != 2:
         raise GaitError(f"gamma must have shape (B, n), got {g.shape}")
-    b_arr = np.asarray(beta, dtype=np.float64)
-    if b_arr.ndim == 1:  # one regular duty factor per gait
-        b_arr = b_arr.reshape(-1, 1)
     shape = g.shape
+    if shape[1] < 3:
+        raise GaitError(f"a gait needs at least 3 legs, gamma has shape {shape}")
     out: list[FloatArray] = []
-    for name, arr in (("beta", b_arr), ("delta", delta), ("phi", phi)):
-        a = np.asarray(arr, dtype=np.float64)
+    for name, arr in (("beta", beta), ("delta", delta), ("phi", phi)):
         try:
-            out.append(np.ascontiguousarray(np.broadcast_to(a, shape)))
+            a = np.asarray(arr, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise GaitError(f"{name} must be an array of numbers") from None
+        if name == "beta" and a.ndim == 1:  # one regular duty factor per gait
+            a = a.reshape(-1, 1)
+        try:
+            out.append(np.broadcast_to(a, shape))
         except ValueError:
             raise GaitError(f"{name} has shape {a.shape}, expected {shape}") from None
     b, d, p = out
-    if validate:
-        for name, a in (("beta", b), ("gamma", g), ("delta", d), ("phi", p)):
-            if not np.all(np.isfinite(a)):
-                raise GaitError(f"{name} has non-finite entries")
-        if np.any((b <= 0.0) | (b > 1.0)):
-            raise GaitError("beta has entries outside (0, 1]")
-        if np.any((p < 0.0) | (p >= 1.0)):
-            raise GaitError("phi has entries outside [0, 1)")
-        if np.any(p[:, 0] != 0.0):
-            raise GaitError("phi[:, 0] must be 0")
-    return b, np.ascontiguousarray(g), d, p
+    if validate and g.size:
+        # Comparisons are False for NaN, so the range checks also catch non-finite values;
+        # a sum is finite only if every term is (a false alarm on overflow is re-checked).
+        if not (b.min() > 0.0 and b.max() <= 1.0):
+            raise _first_bad("beta", ~((b > 0.0) & (b <= 1.0)), b, "is outside (0, 1]")
+        if not (p.min() >= 0.0 and p.max() < 1.0):
+            raise _first_bad("phi", ~((p >= 0.0) & (p < 1.0)), p, "is outside [0, 1)")
+        if p[:, 0].max() != 0.0:
+            bad0 = np.zeros(shape, dtype=bool)
+            bad0[:, 0] = p[:, 0] != 0.0
+            raise _first_bad("phi", bad0, p, "must be 0 (leg 1 touches down at t = 0)")
+        for name, a in (("gamma", g), ("delta", d)):
+            if not np.isfinite(a.sum()) and not np.isfinite(a).all():
+                raise _first_bad(name, ~np.isfinite(a), a, "is not finite")
+    return b, g, d, p
 
 
+def as_gait_arrays(
+    beta: ArrayLike, gamma: ArrayLike, delta: ArrayLike, phi: ArrayLike, *, validate: bool = True
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Broadcast and check batched gait parameters; contiguous ``(B, n)`` float64 arrays.
+
+    ``beta`` is a scalar, ``(B,)`` (one regular duty factor per gait) or ``(B, n)``.
+    Errors name the field and the first bad ``[row, leg]``.
+    """
+    arrays = _broadcast(beta, gamma, delta, phi, validate)
+    b, g, d, p = (np.ascontiguousarray(a) for a in arrays)
+    return b, g, d, p
+
+
+# ------------------------------------------------------------------ fast path
+def _fast_chunk(
+    bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
+) -> tuple[FloatArray, BoolArray]:
+    """Margins of one chunk in column layout ``(n, c)``, and the rows where they are exact."""
+    n, c = bt.shape
+    guard = 4.0 * tol + 1e-12
+    pairs = [(l_, r_) for l_ in range(0, n, 2) for r_ in range(1, n, 2)]
+
+    # Rows the fast path may take; each test is first made on the whole chunk at once.
+    ok = np.ones(c, dtype=bool)
+    if not (dt[0::2].min() > 0.0 and dt[1::2].max() < 0.0):
+        ok &= np.all(dt[0::2] > 0.0, axis=0)
+        ok &= np.all(dt[1::2] < 0.0, axis=0)
+    if not (gt.min() > -_GAMMA_MAX and gt.max() < _GAMMA_MAX):
+        ok &= np.all(np.abs(gt) < _GAMMA_MAX, axis=0)
+    # A stance of the whole cycle (beta = 1) has lift-off = touchdown (to rounding,
+    # which the single path skips when tol >= 1e-15); otherwise a leg's own two
+    # events must be apart.
+    has_full = tol >= 1e-15 and bool((bt == 1.0).any())
+    if not bt.max() < 1.0 - guard:
+        own = bt < 1.0 - guard
+        if has_full:
+            own |= bt == 1.0
+        ok &= np.all(own, axis=0)
+
+    weights: list[tuple[FloatArray, FloatArray]] = []
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for l_, r_ in pairs:
+            wl = np.subtract(dt[r_], dt[l_])
+            np.divide(dt[r_], wl, out=wl)  # -delta_r / (delta_l - delta_r)
+            wr = np.subtract(1.0, wl)
+            if not (wl.min() >= _WEIGHT_MIN and wr.min() >= _WEIGHT_MIN):
+                ok &= np.minimum(wl, wr) >= _WEIGHT_MIN  # NaN (non-standard rows) -> False
+            weights.append((wl, wr))
+
+    gb = gt - bt  # x = gamma - u = (gamma - beta) + s with s = beta - u
+    ngb = np.negative(gb)
+
+    # Rows of `chk` hold every signed distance between events of different legs
+    # (touchdown-touchdown, touchdown-lift-off, lift-off-lift-off); all must exceed guard.
+    m = n * (n - 1)
+    chk = np.empty((2 * m + m // 2, c))
+    row = 0
+    dd: dict[tuple[int, int], FloatArray] = {}
+    for i in range(n):
+        for j in range(i + 1, n):
+            dij = chk[row]
+            np.subtract(pt[i], pt[j], out=dij)
+            dji = chk[row + 1]
+            np.floor(dij, out=dji)
+            dij -= dji  # (phi_i - phi_j) mod 1
+            np.subtract(1.0, dij, out=dji)
+            dd[i, j] = dij
+            dd[j, i] = dji
+            row += 2
+
+    tmp = np.empty(c)
+    t2 = np.empty(c)
+    cand = np.empty(c)
+    best = np.full(c, np.inf)
+    xm = np.empty((n, c))
+    std: dict[tuple[int, int], FloatArray] = {}
+
+    def masked(j: int, s: FloatArray, big: float, offset: FloatArray) -> None:
+        # offset + s where s >= 0 (foot down); offset + big * s, below -1e188, elsewhere.
+        np.multiply(s, big, out=tmp)
+        np.minimum(s, tmp, out=tmp)
+        np.add(offset[j], tmp, out=xm[j])
+
+    def reduce_pairs(i: int) -> None:
+        first = True
+        for (l_, r_), (wl, wr) in zip(pairs, weights, strict=True):
+            if not has_full and i in (l_, r_):
+                continue
+            out = cand if first else tmp
+            np.multiply(wl, xm[l_], out=out)
+            np.multiply(wr, xm[r_], out=t2)
+            np.add(out, t2, out=out)
+            if not first:
+                np.maximum(cand, tmp, out=cand)
+            first = False
+        if first:  # no pair without leg i: the pattern cannot straddle the axis
+            cand.fill(-np.inf)
+        np.minimum(best, cand, out=best)
+
+    # Front margins just before each touchdown, at t = phi_i: s = beta_j - u_j.
+    for i in range(n):
+        for j in range(n):
+            if j != i:
+                s = chk[row]
+                row += 1
+                np.subtract(bt[j], dd[i, j], out=s)
+                std[i, j] = s
+                masked(j, s, _BIG, gb)
+            elif has_full:  # before its own touchdown a leg is at u = 1
+                masked(j, np.subtract(bt[i], 1.0), _BIG, gb)
+        reduce_pairs(i)
+
+    # Rear margins just after each lift-off, as -x: ns = u_j - beta_j.
+    for i in range(n):
+        for j in range(n):
+            if j != i:
+                # u = (lift_i - phi_j) mod 1, lift_i - phi_j = beta_i - d[j, i] = std[j, i].
+                w = std[j, i]
+                ns = chk[row] if i < j else cand
+                if i < j:
+                    row += 1
+                np.floor(w, out=t2)
+                np.subtract(w, bt[j], out=ns)
+                ns -= t2
+                masked(j, ns, -_BIG, ngb)
+            elif has_full:  # after its own lift-off: u = 1 (up), or u = 0 if beta = 1
+                ns = np.subtract(1.0, bt[i])
+                np.putmask(ns, bt[i] == 1.0, -1.0)
+                masked(j, ns, -_BIG, ngb)
+        reduce_pairs(i)
+
+    np.abs(chk, out=chk)
+    ok &= chk.min(axis=0) > guard
+    np.putmask(best, best < _INVALID, -np.inf)
+    return best, ok
+
+
+# --------------------------------------------------------------- general path
 def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     i, j = np.triu_indices(n, k=1)
     return i.astype(np.intp), j.astype(np.intp)
 
 
-def _chunk_margin(
+def _general_chunk(
     beta: FloatArray, gamma: FloatArray, delta: FloatArray, phi: FloatArray, tol: float
 ) -> FloatArray:
-    bsz, n = gamma.shape
+    """The single path's phase-by-phase algorithm on ``(B, n)`` rows."""
+    n = gamma.shape[1]
     lift = phi + beta
     lift -= np.floor(lift)
     times = np.concatenate([phi, lift], axis=1)
@@ -123,6 +303,36 @@ def _chunk_margin(
     return result
 
 
+def _general(b: FloatArray, g: FloatArray, d: FloatArray, p: FloatArray, tol: float) -> FloatArray:
+    out = np.empty(g.shape[0], dtype=np.float64)
+    for s in range(0, g.shape[0], _GENERAL_CHUNK):
+        e = s + _GENERAL_CHUNK
+        out[s:e] = _general_chunk(b[s:e], g[s:e], d[s:e], p[s:e], tol)
+    return out
+
+
+def _columns(a: FloatArray, s: int, e: int) -> FloatArray:
+    return np.ascontiguousarray(a[s:e].T)
+
+
+def _min_longitudinal(
+    b: FloatArray, g: FloatArray, d: FloatArray, p: FloatArray, tol: float, fast: bool
+) -> FloatArray:
+    """Margins of broadcast ``(B, n)`` rows; ``fast=False`` sends every row the general way."""
+    bsz = g.shape[0]
+    out = np.empty(bsz, dtype=np.float64)
+    ok = np.zeros(bsz, dtype=bool)
+    if fast:
+        for s in range(0, bsz, _CHUNK):
+            e = min(s + _CHUNK, bsz)
+            cb, cg, cd, cp = (_columns(a, s, e) for a in (b, g, d, p))
+            out[s:e], ok[s:e] = _fast_chunk(cb, cg, cd, cp, tol)
+    if not ok.all():
+        rest = np.flatnonzero(~ok)
+        out[rest] = _general(b[rest], g[rest], d[rest], p[rest], tol)
+    return out
+
+
 def batch_min_longitudinal_margin(
     beta: ArrayLike,
     gamma: ArrayLike,
@@ -143,11 +353,7 @@ def batch_min_longitudinal_margin(
     Returns:
         ``(B,)`` margins in strides; ``-inf`` where a phase does not straddle the axis.
     """
-    b, g, d, p = as_gait_arrays(beta, gamma, delta, phi, validate=validate)
-    out = np.empty(g.shape[0], dtype=np.float64)
-    for s in range(0, g.shape[0], _CHUNK):
-        e = s + _CHUNK
-        out[s:e] = _chunk_margin(b[s:e], g[s:e], d[s:e], p[s:e], tol)
-    return out
-
-
+    if not (tol >= 0.0 and np.isfinite(tol)):
+        raise GaitError(f"tol = {tol} must be a finite number >= 0")
+    b, g, d, p = _broadcast(beta, gamma, delta, phi, validate)
+    return _min_longitudinal(b, g, d, p, float(tol), fast=True)

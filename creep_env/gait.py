@@ -15,6 +15,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import numbers
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -80,13 +81,22 @@ def _as_floats(name: str, values: Any, n: int | None) -> tuple[float, ...]:
     for i, v in enumerate(values):
         if isinstance(v, bool) or (not isinstance(v, int | float) and not hasattr(v, "__float__")):
             raise GaitError(f"{name}[{i}] must be a number, got {v!r}")
-        f = float(v)
+        try:
+            f = float(v)
+        except (OverflowError, TypeError, ValueError):
+            raise GaitError(f"{name}[{i}] = {v!r} is not a finite number") from None
         if not math.isfinite(f):
             raise GaitError(f"{name}[{i}] = {f} is not finite")
         out.append(f)
     if n is not None and len(out) != n:
         raise GaitError(f"{name} has {len(out)} entries, expected {n} (one per leg)")
     return tuple(out)
+
+
+def _phase(t: float) -> float:
+    """``t mod 1`` in [0, 1): a tiny negative ``t`` gives 1 - 2**-54, which rounds to 1.0."""
+    p = t % 1.0
+    return 0.0 if p >= 1.0 else p
 
 
 @dataclass(frozen=True, slots=True, init=False)
@@ -120,10 +130,9 @@ class GaitFormula:
         delta_t = _as_floats("delta", delta, None)
         phi_t = _as_floats("phi", phi, None)
         n = len(gamma_t)
-        if isinstance(beta, int | float) and not isinstance(beta, bool):
-            beta_t = _as_floats("beta", [beta] * n, None)
-        else:
-            beta_t = _as_floats("beta", beta, None)
+        single = isinstance(beta, numbers.Real) and not isinstance(beta, bool | Iterable)
+        # one number (numpy scalars too): a regular gait
+        beta_t = _as_floats("beta", [beta] * n if single else beta, None)
         lengths = {"beta": len(beta_t), "gamma": n, "delta": len(delta_t), "phi": len(phi_t)}
         if len(set(lengths.values())) > 1:
             listed = ", ".join(f"{k} has {v}" for k, v in lengths.items())
@@ -241,7 +250,7 @@ class GaitFormula:
             [self.beta[i] for i in idx],
             [self.gamma[i] for i in idx],
             [self.delta[i] for i in idx],
-            [(self.phi[i] - t0) % 1.0 for i in idx],
+            [_phase(self.phi[i] - t0) for i in idx],
         )
 
     def mirrored(self) -> GaitFormula:

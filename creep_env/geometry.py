@@ -7,11 +7,14 @@ workspace ``[hip_x - reach, hip_x + reach]`` along the body, in which it must st
 while on the ground, and a lateral offset ``half_width`` (Eq. 23: left feet at
 ``+half_width``, right feet at ``-half_width``).
 
-The default geometry puts the hips of consecutive pairs one stride apart with a
-reach of half a stride, so neighbouring workspaces touch but do not overlap (no
-interference by construction). For the quadruped this is front ``[0, 1]``, hind
-``[-1, 0]``, which contains Eq. 38's optimum for ``beta/2 <= a <= 1 - beta/2`` and
-Eq. 78's gait for every beta.
+The default geometry puts the hips of consecutive pairs two strides apart with a
+reach of one stride, so neighbouring workspaces touch but do not overlap (no
+interference by construction). For the quadruped this is front ``[0, 2]``, hind
+``[-2, 0]``, which contains Eq. 38's optimum for ``beta/2 <= a <= 2 - beta/2``,
+Eq. 78's gait, and the Table I optimum of every one of the six sequences, for
+every beta in (3/4, 1). (One-stride workspaces are too short for the optima of
+1342 and 1243 above beta = 5/6: the oracle then gives
+``min(3/2 beta - 5/4, 3/4 beta - 5/8)``.)
 """
 
 from __future__ import annotations
@@ -66,12 +69,12 @@ class LegGeometry:
 
     @classmethod
     def default(cls, n_legs: int, half_width: float = 0.25) -> LegGeometry:
-        """Pairs of hips one stride apart, centred on the COG, reach 1/2 stride."""
+        """Pairs of hips two strides apart, centred on the COG, reach one stride."""
         if n_legs < 4 or n_legs % 2:
             raise GaitError(f"the default geometry needs an even n_legs >= 4, got {n_legs}")
         pairs = n_legs // 2
-        hips = [0.5 * (pairs - 1) - k for k in range(pairs) for _ in range(2)]
-        return cls(hips, 0.5, half_width)
+        hips = [float(pairs - 1 - 2 * k) for k in range(pairs) for _ in range(2)]
+        return cls(hips, 1.0, half_width)
 
     @property
     def n_legs(self) -> int:

@@ -1,4 +1,5 @@
-"""``creep margin``: the core commands, which need only numpy, scipy and gymnasium."""
+"""``creep margin`` and ``creep table``: the core commands, which need only numpy, scipy and
+gymnasium."""
 
 from __future__ import annotations
 
@@ -9,9 +10,18 @@ import sys
 from typing import Any
 
 from creep_env.gait import GaitError, GaitFormula
+from creep_env.geometry import LegGeometry
 from creep_env.margins import interference, margin_trace
 
-__all__ = ["gait_report", "json_number", "read_gait", "register"]
+__all__ = [
+    "gait_report",
+    "json_number",
+    "parse_beta",
+    "read_gait",
+    "read_geometry",
+    "register",
+    "table_report",
+]
 
 
 def json_number(x: float) -> float | str:
@@ -21,18 +31,20 @@ def json_number(x: float) -> float | str:
     return x
 
 
+def _read_text(source: str) -> tuple[str, str]:
+    """``(text, where)`` of a file path, or of stdin for ``-``."""
+    if source == "-":
+        return sys.stdin.read(), "stdin"
+    try:
+        with open(source, encoding="utf-8") as fh:
+            return fh.read(), source
+    except OSError as exc:
+        raise GaitError(f"cannot read {source}: {exc.strerror}") from None
+
+
 def read_gait(source: str) -> GaitFormula:
     """Read one gait formula as JSON from a file path, or from stdin for ``-``."""
-    if source == "-":
-        text = sys.stdin.read()
-        where = "stdin"
-    else:
-        try:
-            with open(source, encoding="utf-8") as fh:
-                text = fh.read()
-        except OSError as exc:
-            raise GaitError(f"cannot read {source}: {exc.strerror}") from None
-        where = source
+    text, where = _read_text(source)
     try:
         return GaitFormula.from_json(text)
     except GaitError as exc:
@@ -111,8 +123,195 @@ def _cmd_margin(args: argparse.Namespace) -> int:
     return 0
 
 
+# ------------------------------------------------------------------- table
+_TABLE_BETAS = (0.8, 0.85, 0.9, 0.95)
+_MAX_TABLE_LEGS = 8
+
+
+def parse_beta(text: str) -> float:
+    """A duty factor from the command line: a number in (0, 1]."""
+    try:
+        beta = float(text)
+    except ValueError:
+        raise GaitError(f"--beta {text!r} is not a number") from None
+    if not (math.isfinite(beta) and 0.0 < beta <= 1.0):
+        raise GaitError(f"--beta {text} is outside (0, 1]")
+    return beta
+
+
+def _parse_legs(text: str | None, geometry: LegGeometry | None) -> int:
+    if text is None:
+        return geometry.n_legs if geometry is not None else 4
+    try:
+        n = int(text)
+    except ValueError:
+        raise GaitError(f"--legs {text!r} is not an integer") from None
+    if n < 4 or n % 2:
+        raise GaitError(f"--legs {n}: the table needs an even number of legs >= 4")
+    if n > _MAX_TABLE_LEGS:
+        raise GaitError(
+            f"--legs {n}: {math.factorial(n - 1)} sequences; the table stops at "
+            f"{_MAX_TABLE_LEGS} legs"
+        )
+    if geometry is not None and geometry.n_legs != n:
+        raise GaitError(f"--legs {n} but the geometry has {geometry.n_legs} legs")
+    return n
+
+
+def read_geometry(source: str) -> LegGeometry:
+    """A LegGeometry from a JSON file (keys ``hip_x``, ``reach``, ``half_width``)."""
+    text, where = _read_text(source)
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise GaitError(f"{where}: not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    if not isinstance(data, dict):
+        raise GaitError(f"{where}: a geometry must be a JSON object, got {type(data).__name__}")
+    missing = [k for k in ("hip_x", "reach") if k not in data]
+    if missing:
+        raise GaitError(f"{where}: geometry is missing key(s) {', '.join(missing)}")
+    try:
+        return LegGeometry.from_dict(data)
+    except (TypeError, ValueError) as exc:
+        raise GaitError(f"{where}: bad geometry: {exc}") from None
+
+
+def table_report(n_legs: int, betas: list[float], geometry: LegGeometry | None) -> dict[str, Any]:
+    """Closed form (Table I) beside the oracle for every creeping sequence and beta.
+
+    JSON-ready; the keys are documented in ``docs/oracle.md``.
+    """
+    from creep_env.oracle import rank_sequences
+    from creep_env.paper import CRAWL, TABLE_I
+
+    rows: list[dict[str, Any]] = []
+    for beta in betas:
+        ranked = rank_sequences(n_legs, beta, geometry)
+        margins = [r.margin for r in ranked if r.margin is not None]
+        top = max(margins) if margins else None
+        for rank, r in enumerate(ranked, start=1):
+            form = TABLE_I.get(r.sequence) if n_legs == 4 else None
+            closed = form(beta) if form is not None and 0.75 <= beta < 1.0 else None
+            diff = r.margin - closed if r.margin is not None and closed is not None else None
+            rows.append(
+                {
+                    "beta": beta,
+                    "rank": rank,
+                    "sequence": r.sequence,
+                    "name": r.name,
+                    "crawl": n_legs == 4 and r.sequence == CRAWL,
+                    "best": top is not None and r.margin is not None and r.margin >= top - 1e-9,
+                    "table_i": str(form) if form is not None else None,
+                    "closed_form_margin": closed,
+                    "status": r.status,
+                    "oracle_margin": r.margin,
+                    "difference": diff,
+                    "certificate_ok": r.certificate_ok(),
+                    "message": r.message,
+                    "gait": r.gait.to_dict() if r.gait is not None else None,
+                }
+            )
+    return {
+        "n_legs": n_legs,
+        "geometry": geometry.to_dict() if geometry is not None else None,
+        "betas": betas,
+        "n_sequences": len(rows) // len(betas) if betas else 0,
+        "rows": rows,
+    }
+
+
+def _print_table(rep: dict[str, Any], top: int | None) -> None:
+    n = rep["n_legs"]
+    geo = rep["geometry"]
+    print(
+        f"creep table: optimum longitudinal stability margin (strides, Eq. 6) of the "
+        f"{rep['n_sequences']} creeping sequences of {n} legs"
+    )
+    if geo is None:
+        print("geometry: none (the paper's problem: Eq. 23 feet, no interference Eq. 50-51)")
+    else:
+        hips = ", ".join(f"{h:g}" for h in geo["hip_x"])
+        reach = ", ".join(f"{r:g}" for r in geo["reach"])
+        print(f"geometry: hip_x [{hips}], reach [{reach}] strides (+ Eq. 50-51)")
+    closed = "Table I = McGhee & Frank's closed form; " if n == 4 else ""
+    print(f"{closed}oracle = LP optimum (HiGHS); cert = duality check")
+    print()
+    paper = n == 4
+    closed_hdr = f"  {'Table I':<14}  {'closed':>9}" if paper else ""
+    diff_hdr = f"  {'diff':>9}" if paper else ""
+    print(
+        f"{'beta':>5}  {'rank':>4}  {'sequence':<8}  {'name':<5}{closed_hdr}"
+        f"  {'oracle':>9}{diff_hdr}  cert  note"
+    )
+    last = None
+    shown = 0
+    for row in rep["rows"]:
+        if row["beta"] != last:
+            if last is not None:
+                _print_more(rep, last, shown)
+                print()
+            last, shown = row["beta"], 0
+        if top is not None and shown >= top:
+            continue
+        shown += 1
+
+        def num(v: float | None) -> str:
+            return f"{v:+.6f}" if v is not None else "-"
+
+        diff = f"{row['difference']:+.1e}" if row["difference"] is not None else "-"
+        notes = [label for label in ("crawl", "best") if row[label]]
+        if row["difference"] is not None and abs(row["difference"]) > 1e-9:
+            notes.append(
+                "below Table I: the workspaces exclude its optimum"
+                if row["difference"] < 0 and geo is not None
+                else "DISAGREES with Table I"
+            )
+        if row["status"] != "optimal":
+            notes.append(row["message"])
+        cert = "ok" if row["certificate_ok"] else ("-" if row["status"] != "optimal" else "FAIL")
+        closed = f"  {row['table_i'] or '-':<14}  {num(row['closed_form_margin']):>9}"
+        print(
+            f"{row['beta']:5.3g}  {row['rank']:4d}  {row['sequence']:<8}"
+            f"  {row['name'] if row['name'] != row['sequence'] else '':<5}"
+            f"{closed if paper else ''}  {num(row['oracle_margin']):>9}"
+            f"{f'  {diff:>9}' if paper else ''}  {cert:<4}  {', '.join(notes)}".rstrip()
+        )
+    if last is not None:
+        _print_more(rep, last, shown)
+
+
+def _print_more(rep: dict[str, Any], beta: float, shown: int) -> None:
+    hidden = rep["n_sequences"] - shown
+    if hidden > 0:
+        print(f"{'':5}  ({hidden} more sequences at beta={beta:g}: --top 0 or --json for all)")
+
+
+def _cmd_table(args: argparse.Namespace) -> int:
+    named = args.geometry in (None, "default", "none")
+    geometry = None if named else read_geometry(args.geometry)
+    n = _parse_legs(args.legs, geometry)
+    if args.geometry == "default" or (args.geometry is None and n > 4):
+        geometry = LegGeometry.default(n)
+    if args.beta:
+        betas = [parse_beta(b) for b in args.beta]
+    else:
+        betas = [b for b in _TABLE_BETAS if b >= 1.0 - 1.0 / n] or [0.95]
+    try:
+        top = int(args.top) if args.top is not None else (None if n == 4 else 10)
+    except ValueError:
+        raise GaitError(f"--top {args.top!r} is not an integer") from None
+    if top is not None and top < 0:
+        raise GaitError(f"--top {top} must be >= 0")
+    rep = table_report(n, betas, geometry)
+    if args.json:
+        print(json.dumps(rep, indent=2))
+    else:
+        _print_table(rep, top or None)
+    return 0
+
+
 def register(sub: Any) -> None:
-    """Add ``margin`` (and the other core commands) to the ``creep`` parser."""
+    """Add ``margin`` and ``table`` to the ``creep`` parser."""
     p = sub.add_parser(
         "margin",
         help="exact margins of one gait formula (JSON)",
@@ -122,3 +321,27 @@ def register(sub: Any) -> None:
     p.add_argument("file", nargs="?", default="-", help="JSON file, or - for stdin (default)")
     p.add_argument("--json", action="store_true", help="print JSON (keys in the README)")
     p.set_defaults(handler=_cmd_margin)
+
+    t = sub.add_parser(
+        "table",
+        help="Table I beside the LP oracle for every creeping sequence",
+        description="For each creeping footfall sequence and duty factor: the closed form of "
+        "Table I (4 legs), the LP oracle's optimum margin, their difference and the duality "
+        "check, best sequence marked. Default: 4 legs without a body geometry (the paper's "
+        "problem); more legs use the default geometry (docs/oracle.md).",
+    )
+    t.add_argument(
+        "--beta", nargs="+", metavar="B", help="duty factors in (0, 1] (default 0.8 0.85 0.9 0.95)"
+    )
+    t.add_argument("--legs", metavar="N", help="even number of legs, 4 to 8 (default 4)")
+    t.add_argument(
+        "--geometry",
+        metavar="FILE",
+        help="LegGeometry JSON (hip_x, reach, half_width), 'default' or 'none' "
+        "(default: none for 4 legs, LegGeometry.default(N) otherwise)",
+    )
+    t.add_argument(
+        "--top", metavar="K", help="text: the K best per beta, 0 for all (default 10 for N > 4)"
+    )
+    t.add_argument("--json", action="store_true", help="JSON, every sequence (docs/oracle.md)")
+    t.set_defaults(handler=_cmd_table)

@@ -1,0 +1,336 @@
+"""Compare finished runs: one table (Markdown and JSON) and figures over runs and seeds.
+
+Runs are grouped by configuration: (config name, algorithm, encoding, duty factor or
+range); the seeds of a group are its samples. Per group the table gives the success
+rate (deterministic gait is the crawl 1423 with margin >= 99% of beta - 3/4 at every
+evaluation beta), the margin reached as a fraction of the optimum (mean, standard
+deviation and worst over seeds), the env steps and the wall time at which the
+learning curve first met the success criterion (median and range over the seeds that
+did), and the sequences that failed runs settled in.
+
+Outputs in ``out``: ``compare.md``, ``compare.json``, ``margin_vs_beta.png`` (Table I's
+six lines and every learned point) and ``learning_curves.png`` (worst margin / optimum
+against env steps: median over seeds and the range between the 25th and 75th
+percentiles, one panel per duty factor).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import statistics
+from collections import Counter, defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from agents.runs import RunError, atomic_write_json, atomic_write_text, find_runs, read_curve
+
+__all__ = ["GroupSummary", "compare_runs", "load_run", "summarise"]
+
+
+@dataclass
+class RunRecord:
+    """One finished run, as read from its folder."""
+
+    run_dir: Path
+    config: dict[str, Any]
+    evaluation: dict[str, Any]
+    curve: list[dict[str, str]]
+
+    @property
+    def group_key(self) -> tuple[str, str, str, str]:
+        """(name, algo, encoding, beta label)."""
+        env = self.config["env"]
+        if env.get("beta_range") is not None:
+            lo, hi = env["beta_range"]
+            beta = f"[{lo:g}, {hi:g}]"
+        else:
+            beta = f"{env['beta']:g}"
+        return (self.config["name"], self.config["algo"], env["encoding"], beta)
+
+
+@dataclass
+class GroupSummary:
+    """Statistics of one configuration over its seeds."""
+
+    name: str
+    algo: str
+    encoding: str
+    beta: str
+    seeds: list[int]
+    n_success: int
+    ratio_mean: float
+    ratio_std: float
+    ratio_min: float
+    steps_to_success: list[int]
+    wall_to_success: list[float]
+    total_steps: int
+    wall_mean: float
+    wall_max: float
+    failed_sequences: dict[str, int]
+    run_dirs: list[str] = field(default_factory=list)
+
+    @property
+    def n(self) -> int:
+        """Number of seeds."""
+        return len(self.seeds)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "name": self.name,
+            "algo": self.algo,
+            "encoding": self.encoding,
+            "beta": self.beta,
+            "seeds": self.seeds,
+            "n_runs": self.n,
+            "n_success": self.n_success,
+            "success_rate": self.n_success / self.n,
+            "ratio_mean": self.ratio_mean,
+            "ratio_std": self.ratio_std,
+            "ratio_min": self.ratio_min,
+            "steps_to_success": self.steps_to_success,
+            "wall_to_success": self.wall_to_success,
+            "total_steps": self.total_steps,
+            "wall_mean": self.wall_mean,
+            "wall_max": self.wall_max,
+            "failed_sequences": self.failed_sequences,
+            "run_dirs": self.run_dirs,
+        }
+
+
+def load_run(run_dir: Path) -> RunRecord:
+    """Read config.yaml, evaluation.json and progress.csv of one finished run."""
+    import yaml
+
+    try:
+        config = yaml.safe_load((run_dir / "config.yaml").read_text(encoding="utf-8"))
+        evaluation = json.loads((run_dir / "evaluation.json").read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError, yaml.YAMLError) as exc:
+        raise RunError(f"{run_dir}: cannot read the run: {exc}") from None
+    curve_path = run_dir / "progress.csv"
+    curve = read_curve(curve_path) if curve_path.exists() else []
+    return RunRecord(run_dir, config, evaluation, curve)
+
+
+def _pct(values: Sequence[float], q: float) -> float:
+    xs = sorted(values)
+    if not xs:
+        return math.nan
+    pos = q * (len(xs) - 1)
+    lo = math.floor(pos)
+    hi = min(lo + 1, len(xs) - 1)
+    return xs[lo] + (xs[hi] - xs[lo]) * (pos - lo)
+
+
+def summarise(runs: Sequence[RunRecord]) -> list[GroupSummary]:
+    """One summary per configuration, in a stable order."""
+    groups: dict[tuple[str, str, str, str], list[RunRecord]] = defaultdict(list)
+    for r in runs:
+        groups[r.group_key].append(r)
+    out: list[GroupSummary] = []
+    for key in sorted(groups, key=lambda k: (k[0], k[1], k[2], k[3])):
+        rs = sorted(groups[key], key=lambda r: int(r.config["seed"]))
+        ratios = [float(r.evaluation["ratio_min"]) for r in rs]
+        ok = [bool(r.evaluation["success"]) for r in rs]
+        failed: Counter[str] = Counter()
+        for r, s in zip(rs, ok, strict=True):
+            if not s:
+                seqs = sorted({p["sequence"] for p in r.evaluation["points"]})
+                failed["/".join(seqs)] += 1
+        steps = [
+            int(r.evaluation["steps_to_success"])
+            for r in rs
+            if r.evaluation.get("steps_to_success") is not None
+        ]
+        walls = [
+            float(r.evaluation["wall_to_success"])
+            for r in rs
+            if r.evaluation.get("wall_to_success") is not None
+        ]
+        run_walls = [float(r.evaluation["wall_time"]) for r in rs]
+        out.append(
+            GroupSummary(
+                *key,
+                seeds=[int(r.config["seed"]) for r in rs],
+                n_success=sum(ok),
+                ratio_mean=statistics.fmean(ratios),
+                ratio_std=statistics.stdev(ratios) if len(ratios) > 1 else 0.0,
+                ratio_min=min(ratios),
+                steps_to_success=steps,
+                wall_to_success=walls,
+                total_steps=max(int(r.evaluation["env_steps"]) for r in rs),
+                wall_mean=statistics.fmean(run_walls),
+                wall_max=max(run_walls),
+                failed_sequences=dict(failed.most_common()),
+                run_dirs=[str(r.run_dir) for r in rs],
+            )
+        )
+    return out
+
+
+def _median_range(xs: Sequence[float], fmt: str) -> str:
+    if not xs:
+        return "-"
+    med = statistics.median(xs)
+    if len(xs) == 1:
+        return format(med, fmt)
+    return f"{format(med, fmt)} [{format(min(xs), fmt)}, {format(max(xs), fmt)}]"
+
+
+def markdown_table(summaries: Sequence[GroupSummary]) -> str:
+    """The comparison as a Markdown table (one row per configuration)."""
+    head = (
+        "| config | algo | encoding | beta | success | margin / optimum: mean ± sd (worst) "
+        "| env steps to 99%: median [min, max] | wall s to 99% | wall s per run (max) "
+        "| budget | failed runs settled in |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n"
+    )
+    rows = []
+    for s in summaries:
+        failed = ", ".join(f"{k} ×{v}" for k, v in s.failed_sequences.items()) or "-"
+        reached = f" ({len(s.steps_to_success)}/{s.n})" if s.steps_to_success else ""
+        rows.append(
+            f"| {s.name} | {s.algo} | {s.encoding} | {s.beta} | {s.n_success}/{s.n} "
+            f"| {s.ratio_mean:.4f} ± {s.ratio_std:.4f} ({s.ratio_min:.4f}) "
+            f"| {_median_range(s.steps_to_success, ',.0f')}{reached} "
+            f"| {_median_range(s.wall_to_success, '.1f')} "
+            f"| {s.wall_mean:.1f} ({s.wall_max:.1f}) | {s.total_steps:,} | {failed} |"
+        )
+    return head + "\n".join(rows) + "\n"
+
+
+def _label(s: GroupSummary | tuple[str, str, str, str]) -> str:
+    if isinstance(s, GroupSummary):
+        return f"{s.name} ({s.encoding})"
+    return f"{s[0]} ({s[2]})"
+
+
+def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
+    """Table I's six lines and every run's evaluated points."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from creep_env.paper import TABLE_I
+
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    b = np.linspace(0.75, 1.0, 200)
+    styles = {"1423": ("k", "-"), "1342": ("tab:red", "--"), "1432": ("tab:gray", ":")}
+    names = {
+        "1423": "1423 crawl: β − 3/4",
+        "1342": "1342, 1243: 3/2 β − 5/4",
+        "1432": "1432, 1324, 1234: β − 1",
+    }
+    for seq, form in TABLE_I.items():
+        if seq in styles:
+            c, ls = styles[seq]
+            ax.plot(b, [form(x) for x in b], color=c, ls=ls, lw=1.2, label=f"Table I {names[seq]}")
+    keys = sorted({r.group_key for r in runs})
+    markers = "o^sDvP*X"
+    for k, key in enumerate(keys):
+        pts = [p for r in runs if r.group_key == key for p in r.evaluation["points"]]
+        jitter = (k - (len(keys) - 1) / 2) * 0.0012
+        ax.scatter(
+            [p["beta"] + jitter for p in pts],
+            [p["margin"] for p in pts],
+            s=14,
+            marker=markers[k % len(markers)],
+            alpha=0.6,
+            label=_label(key),
+            zorder=3,
+        )
+    ax.set_xlim(0.75, 1.0)
+    ax.set_ylim(-0.27, 0.27)
+    ax.axhline(0.0, color="0.8", lw=0.8)
+    ax.set_xlabel("duty factor β")
+    ax.set_ylabel("minimum longitudinal margin (strides)")
+    ax.set_title("Learned gaits against Table I (points: deterministic policy, every seed)")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
+    """Worst margin / optimum against env steps: median and interquartile band per group."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    panels = sorted({r.group_key[3] for r in runs})
+    ncol = min(len(panels), 3)
+    nrow = math.ceil(len(panels) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 3.4 * nrow), squeeze=False)
+    for ax, beta in zip(axes.flat, panels, strict=False):
+        keys = sorted({r.group_key for r in runs if r.group_key[3] == beta})
+        for key in keys:
+            curves = [
+                (
+                    np.array([float(row["env_steps"]) for row in r.curve]),
+                    np.array([float(row["ratio_min"]) for row in r.curve]),
+                )
+                for r in runs
+                if r.group_key == key and r.curve
+            ]
+            if not curves:
+                continue
+            hi = max(c[0][-1] for c in curves)
+            grid = np.linspace(0.0, hi, 100)
+            ys = np.array([np.interp(grid, x, np.maximum(y, -1.0)) for x, y in curves])
+            med = np.median(ys, axis=0)
+            (line,) = ax.plot(grid, med, lw=1.3, label=f"{_label(key)} n={len(curves)}")
+            ax.fill_between(
+                grid,
+                np.percentile(ys, 25, axis=0),
+                np.percentile(ys, 75, axis=0),
+                color=line.get_color(),
+                alpha=0.2,
+            )
+        ax.axhline(0.99, color="k", lw=0.7, ls=":")
+        ax.set_ylim(-0.5, 1.05)
+        ax.set_title(f"β = {beta}", fontsize=9)
+        ax.set_xlabel("env steps")
+        ax.set_ylabel("margin / (β − 3/4), worst β")
+        ax.legend(fontsize=6, loc="lower right")
+    for ax in list(axes.flat)[len(panels) :]:
+        ax.axis("off")
+    fig.suptitle("Learning curves: median over seeds, band = 25th-75th percentile", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def compare_runs(
+    paths: Sequence[str | Path], out: str | Path, *, figures: bool = True
+) -> list[GroupSummary]:
+    """Find the finished runs under ``paths`` and write the comparison into ``out``."""
+    dirs = find_runs(paths)
+    if not dirs:
+        raise RunError(
+            f"no finished runs under {', '.join(map(str, paths))} (a run is finished when "
+            "its evaluation.json exists)"
+        )
+    runs = [load_run(d) for d in dirs]
+    summaries = summarise(runs)
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    md = "# Comparison\n\n" + markdown_table(summaries)
+    md += (
+        "\nSuccess: the deterministic gait is the crawl (1423) with margin >= 99% of "
+        "beta - 3/4 at every evaluation beta. Margin / optimum is the worst over the "
+        "evaluation betas of each run. Steps and wall time to 99%: first learning-curve "
+        "evaluation meeting the success criterion, over the seeds that met it.\n"
+    )
+    atomic_write_text(out_dir / "compare.md", md)
+    atomic_write_json(out_dir / "compare.json", {"groups": [s.to_dict() for s in summaries]})
+    if figures:
+        plot_margin_vs_beta(runs, out_dir / "margin_vs_beta.png")
+        plot_learning_curves(runs, out_dir / "learning_curves.png")
+    return summaries

@@ -1,0 +1,491 @@
+"""Experiment configuration: typed dataclasses, read from YAML and checked on load.
+
+One ``ExperimentConfig`` describes one run (a PPO training or a baseline) from the
+environment to the evaluation; the YAML files in ``configs/`` are instances of it.
+Every field has a type, a default, a docstring (the ``doc`` metadata) and, where it
+matters, a range; ``load_config`` rejects unknown keys, wrong types and values out of
+range with one line that names the key and the file.
+
+YAML 1.1 (PyYAML) reads ``1e6`` and ``3e-4`` as *strings* (a float needs a dot:
+``1.0e+6``). Numeric fields therefore accept such strings explicitly, and an integer
+field accepts ``1e6``, ``1_000_000`` or ``1000000.0`` when the value is integral, so a
+budget written either way means the same number.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import operator
+import re
+import types
+import typing
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+__all__ = [
+    "BaselineConfig",
+    "ConfigError",
+    "EnvConfig",
+    "EvalConfig",
+    "ExperimentConfig",
+    "LogConfig",
+    "PPOConfig",
+    "apply_overrides",
+    "config_from_dict",
+    "config_to_dict",
+    "dump_config",
+    "load_config",
+    "parse_override",
+]
+
+
+class ConfigError(ValueError):
+    """A configuration file or override is not valid (message names key and file)."""
+
+
+def _f(default: Any, doc: str, **checks: Any) -> Any:
+    """A dataclass field with a docstring and optional range checks.
+
+    ``checks`` may hold ``ge``, ``gt``, ``le``, ``lt`` (numeric bounds, applied to
+    every element of a list or tuple) and ``nonempty`` (for lists).
+    """
+    meta = {"doc": doc, **checks}
+    if isinstance(default, list | dict):
+        value = default
+        return field(default_factory=lambda: copy.deepcopy(value), metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+EncodingName = Literal["ordered", "raw"]
+Algo = Literal["ppo", "random", "cma", "oracle"]
+
+
+@dataclass
+class EnvConfig:
+    """The environment ``creep_env/CreepingGait-v0`` and its keywords."""
+
+    id: str = _f("creep_env/CreepingGait-v0", "Gymnasium id of the environment.")
+    beta: float | None = _f(
+        0.9, "Fixed duty factor (3/4 < beta < 1); null when beta_range is set.", gt=0.75, lt=1.0
+    )
+    beta_range: tuple[float, float] | None = _f(
+        None,
+        "Contextual task: beta drawn uniformly from [lo, hi] each episode (observed).",
+        gt=0.75,
+        lt=1.0,
+    )
+    encoding: EncodingName = _f("ordered", "Action encoding: 'ordered' or 'raw'.")  # noqa: RUF009  (a field() with docs)
+    n_legs: int = _f(4, "Number of legs (even, >= 4).", ge=4)
+    kwargs: dict[str, Any] = _f(  # noqa: RUF009  (a field() with docs)
+        {}, "Further keywords passed to gym.make (geometry, margin options)."
+    )
+
+
+@dataclass
+class PPOConfig:
+    """Hyperparameters of stable-baselines3 PPO (names as in SB3 where they exist).
+
+    Episodes last one step (a contextual bandit), so ``gamma`` and ``gae_lambda`` only
+    decide how the value baseline enters the advantage; with one-step episodes the
+    return is the reward whatever their values.
+    """
+
+    n_envs: int = _f(64, "Environments stepped together (one vector env).", ge=1)
+    n_steps: int = _f(4, "Steps per environment per rollout (rollout = n_envs * n_steps).", ge=1)
+    batch_size: int = _f(64, "Minibatch size; must divide n_envs * n_steps.", ge=2)
+    n_epochs: int = _f(10, "Passes over each rollout.", ge=1)
+    learning_rate: float = _f(3e-4, "Adam step size (initial value with lr_schedule).", gt=0.0)
+    lr_schedule: Literal["constant", "linear"] = _f(
+        "constant", "'constant', or 'linear' decay to 0 over total_steps."
+    )
+    gamma: float = _f(0.99, "Discount (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    gae_lambda: float = _f(0.95, "GAE lambda (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    clip_range: float = _f(0.2, "PPO ratio clip.", gt=0.0)
+    ent_coef: float = _f(0.0, "Entropy bonus coefficient.", ge=0.0)
+    vf_coef: float = _f(0.5, "Value loss coefficient.", ge=0.0)
+    max_grad_norm: float = _f(0.5, "Gradient norm clip.", gt=0.0)
+    normalize_advantage: bool = _f(True, "Normalise advantages per minibatch.")
+    log_std_init: float = _f(0.0, "Initial log standard deviation of the Gaussian policy.")
+    net_arch: list[int] = _f([64, 64], "Hidden layer sizes of the policy and value nets.", ge=1)  # noqa: RUF009  (a field() with docs)
+    activation: Literal["tanh", "relu"] = _f("tanh", "Hidden activation.")
+    ortho_init: bool = _f(True, "Orthogonal initialisation (SB3 default).")
+    reward_scale: float = _f(
+        1.0, "Rewards are multiplied by this for learning (evaluation is unscaled).", gt=0.0
+    )
+    target_kl: float | None = _f(None, "Stop an update early past this KL (null: never).", gt=0.0)
+
+
+@dataclass
+class BaselineConfig:
+    """Search baselines on the same environment and budget (env steps = evaluations)."""
+
+    batch_size: int = _f(256, "Random search: actions evaluated per vector-env step.", ge=1)
+    cma_popsize: int | None = _f(None, "CMA-ES population (null: the cma default).", ge=2)
+    cma_sigma0: float = _f(0.3, "CMA-ES initial step size, as a fraction of the box width.", gt=0)
+
+
+@dataclass
+class LogConfig:
+    """What a run writes while it learns."""
+
+    eval_every: int = _f(4096, "Env steps between learning-curve evaluations.", ge=1)
+    checkpoint_every: int = _f(32768, "Env steps between checkpoints (0: only at the end).", ge=0)
+    tensorboard: bool = _f(True, "Write TensorBoard logs under tb/.")
+
+
+@dataclass
+class EvalConfig:
+    """The final evaluation of the deterministic policy."""
+
+    betas: list[float] | None = _f(  # noqa: RUF009  (a field() with docs)
+        None,
+        "Duty factors to evaluate at (null: env.beta, or a 12-point grid over beta_range).",
+        gt=0.75,
+        lt=1.0,
+    )
+    n_grid: int = _f(12, "Points of the default grid over beta_range.", ge=2)
+    success_fraction: float = _f(
+        0.99, "Success: sequence 1423 and margin >= this fraction of beta - 3/4.", gt=0, le=1
+    )
+
+
+@dataclass
+class ExperimentConfig:
+    """One run: algorithm, budget, seed, environment, hyperparameters, logging, evaluation."""
+
+    name: str = _f("default", "Name of the experiment (used for run folders and tables).")
+    algo: Algo = _f("ppo", "'ppo', or a baseline: 'random', 'cma', 'oracle'.")  # noqa: RUF009  (a field() with docs)
+    seed: int = _f(0, "Seed of everything random in the run.", ge=0)
+    total_steps: int = _f(100_000, "Budget in environment steps (= episodes = evaluations).", ge=1)
+    torch_threads: int = _f(1, "torch.set_num_threads for this run.", ge=1)
+    env: EnvConfig = field(default_factory=EnvConfig, metadata={"doc": "Environment."})
+    ppo: PPOConfig = field(default_factory=PPOConfig, metadata={"doc": "PPO."})
+    baseline: BaselineConfig = field(default_factory=BaselineConfig, metadata={"doc": "Baselines."})
+    log: LogConfig = field(default_factory=LogConfig, metadata={"doc": "Logging."})
+    eval: EvalConfig = field(default_factory=EvalConfig, metadata={"doc": "Evaluation."})
+
+    # ----------------------------------------------------------------- derived
+    @property
+    def contextual(self) -> bool:
+        """Whether beta is drawn per episode (``env.beta_range`` set)."""
+        return self.env.beta_range is not None
+
+    def eval_betas(self) -> list[float]:
+        """The duty factors of the final evaluation."""
+        if self.eval.betas is not None:
+            return list(self.eval.betas)
+        if self.env.beta_range is not None:
+            lo, hi = self.env.beta_range
+            n = self.eval.n_grid
+            return [round(lo + (hi - lo) * k / (n - 1), 10) for k in range(n)]
+        assert self.env.beta is not None
+        return [self.env.beta]
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keywords for ``gym.make`` / ``gym.make_vec``."""
+        kw: dict[str, Any] = {"encoding": self.env.encoding, "n_legs": self.env.n_legs}
+        if self.env.beta_range is not None:
+            kw["beta_range"] = tuple(self.env.beta_range)
+        else:
+            kw["beta"] = self.env.beta
+        kw.update(self.env.kwargs)
+        return kw
+
+
+# ------------------------------------------------------------------ validation
+_NUMBER_RE = re.compile(r"^[+-]?(\d[\d_]*\.?[\d_]*|\.\d[\d_]*)([eE][+-]?\d+)?$")
+
+
+def _where(path: str, source: str) -> str:
+    return f"{source}: key '{path}'"
+
+
+def _as_number(value: Any) -> float | None:
+    """A float from a number or a numeric string such as '1e6' / '300_000', else None."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int | float):
+        return float(value)
+    if isinstance(value, str) and _NUMBER_RE.match(value.strip()):
+        try:
+            return float(value.strip().replace("_", ""))
+        except ValueError:  # pragma: no cover - the regex admits only floats
+            return None
+    return None
+
+
+def _type_name(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        return " or ".join(repr(a) for a in typing.get_args(tp))
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_type_name(a) for a in typing.get_args(tp))
+    if origin is not None:
+        args = ", ".join(_type_name(a) for a in typing.get_args(tp))
+        return f"{origin.__name__}[{args}]"
+    if tp is type(None):
+        return "null"
+    return str(getattr(tp, "__name__", tp))
+
+
+def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
+    """``value`` as type ``tp``, or ConfigError naming ``path`` and ``source``."""
+    origin = typing.get_origin(tp)
+    bad = ConfigError(
+        f"{_where(path, source)}: expected {_type_name(tp)}, got {value!r} ({type(value).__name__})"
+    )
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None:
+            if type(None) in args:
+                return None
+            raise bad
+        for arg in args:
+            if arg is type(None):
+                continue
+            try:
+                return _convert(value, arg, path, source)
+            except ConfigError:
+                continue
+        raise bad
+    if origin is Literal:
+        if value in typing.get_args(tp) and isinstance(value, str | int):
+            return value
+        raise bad
+    if dataclasses.is_dataclass(tp) and isinstance(tp, type):
+        if not isinstance(value, Mapping):
+            raise bad
+        return _build(tp, value, path, source)
+    if origin is list:
+        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
+            raise bad
+        (item,) = typing.get_args(tp)
+        return [_convert(v, item, f"{path}[{i}]", source) for i, v in enumerate(value)]
+    if origin is tuple:
+        items = typing.get_args(tp)
+        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
+            raise bad
+        if len(value) != len(items):
+            raise ConfigError(
+                f"{_where(path, source)}: expected {len(items)} values, got {len(value)}"
+            )
+        return tuple(
+            _convert(v, t, f"{path}[{i}]", source)
+            for i, (v, t) in enumerate(zip(value, items, strict=True))
+        )
+    if origin is dict:
+        if not isinstance(value, Mapping) or not all(isinstance(k, str) for k in value):
+            raise bad
+        return dict(value)
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+        raise bad
+    if tp is int:
+        num = _as_number(value)
+        if num is None or not math.isfinite(num) or num != math.floor(num):
+            raise bad
+        return int(num)
+    if tp is float:
+        num = _as_number(value)
+        if num is None:
+            raise bad
+        return num
+    if tp is str:
+        if isinstance(value, str):
+            return value
+        raise bad
+    raise ConfigError(f"{_where(path, source)}: unsupported type {tp!r}")  # pragma: no cover
+
+
+_RANGE_OPS: dict[str, Callable[[float, float], bool]] = {
+    "ge": operator.ge,
+    "gt": operator.gt,
+    "le": operator.le,
+    "lt": operator.lt,
+}
+
+
+def _check_range(value: Any, meta: Mapping[str, Any], path: str, source: str) -> None:
+    if value is None:
+        return
+    values = list(value) if isinstance(value, list | tuple) else [value]
+    if meta.get("nonempty") and not values:
+        raise ConfigError(f"{_where(path, source)}: must not be empty")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            continue
+        if not math.isfinite(v):
+            raise ConfigError(f"{_where(path, source)}: {v} is not finite")
+        for op, text in (("ge", ">="), ("gt", ">"), ("le", "<="), ("lt", "<")):
+            if op in meta and not _RANGE_OPS[op](v, meta[op]):
+                raise ConfigError(
+                    f"{_where(path, source)}: {v} is out of range (must be {text} {meta[op]})"
+                )
+
+
+def _build(cls: type[Any], data: Mapping[str, Any], prefix: str, source: str) -> Any:
+    hints = typing.get_type_hints(cls)
+    names = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        key = f"{prefix}.{unknown[0]}" if prefix else str(unknown[0])
+        raise ConfigError(f"{source}: unknown key '{key}' (known: {', '.join(sorted(names))})")
+    kwargs: dict[str, Any] = {}
+    for name, value in data.items():
+        path = f"{prefix}.{name}" if prefix else name
+        converted = _convert(value, hints[name], path, source)
+        _check_range(converted, names[name].metadata, path, source)
+        kwargs[name] = converted
+    return cls(**kwargs)
+
+
+def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
+    env = cfg.env
+    if (env.beta is None) == (env.beta_range is None):
+        raise ConfigError(
+            f"{_where('env.beta', source)}: set exactly one of env.beta and env.beta_range "
+            "(use env.beta: null with a range)"
+        )
+    if env.beta_range is not None and not env.beta_range[0] < env.beta_range[1]:
+        raise ConfigError(
+            f"{_where('env.beta_range', source)}: lo must be < hi, got {list(env.beta_range)}"
+        )
+    if env.n_legs % 2:
+        raise ConfigError(f"{_where('env.n_legs', source)}: must be even, got {env.n_legs}")
+    rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
+    if cfg.algo == "ppo" and rollout % cfg.ppo.batch_size:
+        raise ConfigError(
+            f"{_where('ppo.batch_size', source)}: {cfg.ppo.batch_size} does not divide the "
+            f"rollout n_envs * n_steps = {rollout}"
+        )
+    if cfg.algo == "ppo" and rollout < 2:
+        raise ConfigError(f"{_where('ppo.n_envs', source)}: n_envs * n_steps must be >= 2")
+    if not cfg.name or not re.match(r"^[A-Za-z0-9_.+-]+$", cfg.name):
+        raise ConfigError(
+            f"{_where('name', source)}: {cfg.name!r} must be letters, digits and _ . + -"
+        )
+    if cfg.contextual and cfg.algo in ("random", "cma"):
+        raise ConfigError(
+            f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
+            "fixed env.beta, not env.beta_range"
+        )
+
+
+def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> ExperimentConfig:
+    """Build and check an ``ExperimentConfig`` from a (YAML-loaded) mapping."""
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{source}: the top level must be a mapping of keys, got {data!r}")
+    env = data.get("env")
+    if isinstance(env, Mapping) and env.get("beta_range") is not None and "beta" not in env:
+        # a contextual config need not write ``beta: null``
+        data = {**data, "env": {**env, "beta": None}}
+    cfg: ExperimentConfig = _build(ExperimentConfig, data, "", source)
+    _check_consistency(cfg, source)
+    return cfg
+
+
+def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
+    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON."""
+
+    def plain(v: Any) -> Any:
+        if isinstance(v, tuple | list):
+            return [plain(x) for x in v]
+        if isinstance(v, dict):
+            return {k: plain(x) for k, x in v.items()}
+        return v
+
+    return {k: plain(v) for k, v in dataclasses.asdict(cfg).items()}
+
+
+def _yaml() -> Any:
+    try:
+        import yaml
+    except ModuleNotFoundError:  # pragma: no cover - pyyaml is in the [train] extra
+        raise ConfigError("reading configs needs PyYAML: pip install 'creep_env[train]'") from None
+    return yaml
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Parse one YAML file; errors name the file."""
+    yaml = _yaml()
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read {p}: {exc.strerror}") from None
+    try:
+        return yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError(f"{p}: not valid YAML{where}") from None
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``'ppo.learning_rate=1e-3'`` -> ``('ppo.learning_rate', '1e-3')`` (value read as YAML)."""
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(f"--set {text!r}: expected KEY=VALUE, e.g. ppo.learning_rate=1e-3")
+    yaml = _yaml()
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError:
+        raise ConfigError(f"--set {text!r}: the value is not valid YAML") from None
+    return key, value
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``data`` with dotted keys set (``{'env.beta': 0.8}``); checked later."""
+    out: dict[str, Any] = copy.deepcopy(dict(data))
+    for key, value in overrides.items():
+        parts = key.split(".")
+        node = out
+        for part in parts[:-1]:
+            child = node.get(part)
+            if child is None:
+                child = node[part] = {}
+            if not isinstance(child, dict):
+                raise ConfigError(f"--set {key}: '{part}' is not a section")
+            node = child
+        node[parts[-1]] = value
+    return out
+
+
+def load_config(
+    path: str | Path, overrides: Mapping[str, Any] | Sequence[str] | None = None
+) -> ExperimentConfig:
+    """Read, override and check one experiment config.
+
+    Args:
+        path: YAML file.
+        overrides: ``{'dotted.key': value}`` or ``['dotted.key=value', ...]`` (``--set``).
+
+    Raises:
+        ConfigError: unknown key, wrong type or value out of range (names key and file).
+    """
+    data = read_yaml(path)
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path}: the top level must be a mapping of keys")
+    if overrides:
+        if isinstance(overrides, Mapping):
+            ov = dict(overrides)
+        else:
+            ov = dict(parse_override(o) for o in overrides)
+        data = apply_overrides(data, ov)
+        source = f"{path} (with --set {', '.join(ov)})"
+    else:
+        source = str(path)
+    return config_from_dict(data, source)
+
+
+def dump_config(cfg: ExperimentConfig, path: str | Path) -> None:
+    """Write the resolved config as YAML (re-loadable with ``load_config``)."""
+    yaml = _yaml()
+    text = yaml.safe_dump(config_to_dict(cfg), sort_keys=False, default_flow_style=None)
+    Path(path).write_text(text, encoding="utf-8")

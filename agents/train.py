@@ -1,0 +1,311 @@
+"""PPO (stable-baselines3) on ``creep_env/CreepingGait-v0`` through its native vector env.
+
+One readable path from a config to a finished run folder (see ``agents.runs``):
+seed everything, build the SB3 ``VecEnv`` adapter over the batched environment,
+build PPO from ``cfg.ppo``, learn with a callback that logs the learning curve (the
+deterministic policy evaluated at the evaluation betas), saves checkpoints and draws
+the progress bar, then save the model and write the final evaluation.
+
+Each episode is one step (a contextual bandit): the return is the reward, so
+``gamma`` and ``gae_lambda`` only decide how much of the value estimate enters the
+advantage. The Gaussian policy is unsquashed and SB3 clips its samples to the action
+box, so the deterministic action (the mean, clipped) reaches the box edge exactly,
+which the singular optimum needs (zero gap weights in the ordered encoding).
+
+Resume: checkpoints are taken at rollout boundaries together with the torch RNG
+state, the environment's generator state and the next observation, so a resumed run
+continues exactly as the uninterrupted run would have (test_agents checks it).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, cast
+
+import numpy as np
+
+from agents.config import ExperimentConfig, config_to_dict
+from agents.evaluate import PolicySource, curve_point, final_evaluation
+from agents.runs import ProgressLog, RunError, atomic_write_json, is_finished, write_header
+
+__all__ = ["latest_checkpoint", "make_vec_env", "train"]
+
+
+def make_vec_env(cfg: ExperimentConfig, n_envs: int | None = None) -> Any:
+    """The SB3 ``VecEnv`` over ``n_envs`` batched copies of the configured environment,
+    with rewards multiplied by ``cfg.ppo.reward_scale``."""
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    from creep_env.envs.sb3 import CreepingGaitSB3VecEnv
+
+    class ScaledReward(VecEnvWrapper):
+        """Multiplies rewards by ``scale``; keeps the unscaled sum for the learning curve."""
+
+        def __init__(self, venv: Any, scale: float) -> None:
+            super().__init__(venv)
+            self.scale = scale
+            self.reward_sum = 0.0
+            self.reward_count = 0
+
+        def reset(self) -> Any:
+            return self.venv.reset()
+
+        def step_wait(self) -> Any:
+            obs, rewards, dones, infos = self.venv.step_wait()
+            self.reward_sum += float(np.sum(rewards, dtype=np.float64))
+            self.reward_count += len(rewards)
+            if self.scale != 1.0:
+                rewards = (rewards * self.scale).astype(np.float32)
+            return obs, rewards, dones, infos
+
+        def take_reward_mean(self) -> float:
+            mean = self.reward_sum / self.reward_count if self.reward_count else math.nan
+            self.reward_sum, self.reward_count = 0.0, 0
+            return mean
+
+    n = cfg.ppo.n_envs if n_envs is None else n_envs
+    if cfg.env.id != "creep_env/CreepingGait-v0":
+        raise RunError(
+            f"env.id {cfg.env.id!r}: PPO here runs on the batched creep_env/CreepingGait-v0 only"
+        )
+    base = CreepingGaitSB3VecEnv(num_envs=n, **cfg.env_kwargs())
+    return ScaledReward(base, cfg.ppo.reward_scale)
+
+
+def _policy_kwargs(cfg: ExperimentConfig) -> dict[str, Any]:
+    import torch
+
+    act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[cfg.ppo.activation]
+    arch = list(cfg.ppo.net_arch)
+    return {
+        "net_arch": {"pi": arch, "vf": arch},
+        "activation_fn": act,
+        "log_std_init": cfg.ppo.log_std_init,
+        "ortho_init": cfg.ppo.ortho_init,
+    }
+
+
+def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
+    """PPO from ``cfg.ppo`` on ``venv`` (seeded with ``cfg.seed``)."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.utils import LinearSchedule
+
+    p = cfg.ppo
+    lr: Any = p.learning_rate
+    if p.lr_schedule == "linear":
+        lr = LinearSchedule(p.learning_rate, 0.0, 1.0)
+    return PPO(
+        "MlpPolicy",
+        venv,
+        learning_rate=lr,
+        n_steps=p.n_steps,
+        batch_size=p.batch_size,
+        n_epochs=p.n_epochs,
+        gamma=p.gamma,
+        gae_lambda=p.gae_lambda,
+        clip_range=p.clip_range,
+        normalize_advantage=p.normalize_advantage,
+        ent_coef=p.ent_coef,
+        vf_coef=p.vf_coef,
+        max_grad_norm=p.max_grad_norm,
+        target_kl=p.target_kl,
+        policy_kwargs=_policy_kwargs(cfg),
+        tensorboard_log=None if tb_dir is None else str(tb_dir),
+        seed=cfg.seed,
+        device="cpu",
+        verbose=0,
+    )
+
+
+def latest_checkpoint(run_dir: Path) -> Path | None:
+    """The checkpoint with the most env steps (its ``.zip``), or None."""
+    ckpts = sorted(
+        (run_dir / "checkpoints").glob("step_*.zip"), key=lambda p: int(p.stem.split("_")[1])
+    )
+    return ckpts[-1] if ckpts else None
+
+
+def _make_callback(
+    cfg: ExperimentConfig,
+    run_dir: Path,
+    log: ProgressLog,
+    state: dict[str, Any],
+    quiet: bool,
+) -> Any:
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    betas = cfg.eval_betas()
+
+    class RunCallback(BaseCallback):
+        """Learning curve, checkpoints and progress bar."""
+
+        def _on_training_start(self) -> None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(
+                total=cfg.total_steps,
+                initial=self.num_timesteps,
+                unit="step",
+                desc=cfg.name,
+                disable=quiet or not sys.stderr.isatty(),
+                dynamic_ncols=True,
+            )
+            self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * cfg.log.eval_every
+            every = cfg.log.checkpoint_every
+            self.next_ckpt = (self.num_timesteps // every + 1) * every if every else math.inf
+            if self.num_timesteps == 0:
+                self._log_row()
+
+        def _wall(self) -> float:
+            return float(state["wall_offset"] + time.perf_counter() - state["t0"])
+
+        def _log_row(self) -> None:
+            venv: Any = self.training_env
+            mean = venv.take_reward_mean()
+            row = curve_point(PolicySource(self.model), venv.unwrapped.venv.task, betas, cfg)
+            row.update(env_steps=self.num_timesteps, wall_time=round(self._wall(), 3))
+            row["train_reward_mean"] = "" if math.isnan(mean) else mean
+            log.append(row)
+            if row["success"] and state["first_success"] is None:
+                state["first_success"] = (self.num_timesteps, self._wall())
+            self.bar.set_postfix(ratio=f"{row['ratio_min']:.3f}", seq=row["sequences"])
+
+        def _save_checkpoint(self) -> None:
+            ckdir = run_dir / "checkpoints"
+            ckdir.mkdir(exist_ok=True)
+            stem = ckdir / f"step_{self.num_timesteps}"
+            self.model.save(str(stem) + ".zip")
+            venv = cast(Any, self.training_env).unwrapped.venv
+            aux = {
+                "torch_rng": torch.get_rng_state(),
+                "numpy_rng": np.random.get_state(),  # noqa: NPY002  (SB3 shuffles with it)
+                "env_rng": venv.np_random.bit_generator.state,
+                "env_beta": None if venv._beta is None else venv._beta.copy(),
+                "last_obs": self.model._last_obs,
+                "last_episode_starts": self.model._last_episode_starts,
+            }
+            torch.save(aux, str(stem) + ".rng.pt")
+            atomic_write_json(
+                str(stem) + ".json",
+                {
+                    "env_steps": self.num_timesteps,
+                    "wall_time": self._wall(),
+                    "first_success": state["first_success"],
+                },
+            )
+
+        def _on_rollout_start(self) -> None:
+            # parameters are those after the last update; the next rollout starts here
+            if self.num_timesteps >= self.next_eval:
+                self._log_row()
+                self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * (
+                    cfg.log.eval_every
+                )
+            if self.num_timesteps >= self.next_ckpt:
+                self._save_checkpoint()
+                every = cfg.log.checkpoint_every
+                self.next_ckpt = (self.num_timesteps // every + 1) * every
+
+        def _on_step(self) -> bool:
+            self.bar.update(self.training_env.num_envs)
+            return True
+
+        def _on_training_end(self) -> None:
+            self._log_row()
+            self.bar.close()
+
+    return RunCallback()
+
+
+def train(
+    cfg: ExperimentConfig,
+    run_dir: str | Path,
+    *,
+    argv: Sequence[str] | None = None,
+    resume: bool = False,
+    quiet: bool = False,
+) -> dict[str, Any]:
+    """Train PPO as configured into ``run_dir``; returns the final evaluation.
+
+    Args:
+        cfg: the resolved experiment config (``algo == "ppo"``).
+        run_dir: run folder (created). With ``resume``, it must hold this run's config.
+        argv: the command to record in command.txt (default ``sys.argv``).
+        resume: continue from the last checkpoint (or start over if there is none).
+        quiet: no progress bar.
+    """
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.utils import set_random_seed
+
+    if cfg.algo != "ppo":
+        raise RunError(f"config algo is {cfg.algo!r}; use `creep baseline {cfg.algo}`")
+    run = Path(run_dir)
+    if is_finished(run):
+        if resume:
+            return dict(json.loads((run / "evaluation.json").read_text(encoding="utf-8")))
+        raise RunError(f"{run} already holds a finished run; choose another --out")
+    if not resume and (run / "config.yaml").exists():
+        raise RunError(f"{run} already holds a run; use --resume {run} or another --out")
+    torch.set_num_threads(cfg.torch_threads)
+    ckpt = latest_checkpoint(run) if resume else None
+    write_header(run, config_to_dict(cfg), argv, resumed=resume and ckpt is not None)
+    set_random_seed(cfg.seed)
+    venv = make_vec_env(cfg)
+    venv.seed(cfg.seed)
+    tb_dir = run / "tb" if cfg.log.tensorboard else None
+    state: dict[str, Any] = {"t0": time.perf_counter(), "wall_offset": 0.0, "first_success": None}
+    if ckpt is not None:
+        meta = json.loads(ckpt.with_suffix(".json").read_text(encoding="utf-8"))
+        start = int(meta["env_steps"])
+        state["wall_offset"] = float(meta["wall_time"])
+        fs = meta.get("first_success")
+        state["first_success"] = None if fs is None else (int(fs[0]), float(fs[1]))
+        model = PPO.load(
+            str(ckpt),
+            env=venv,
+            device="cpu",
+            tensorboard_log=None if tb_dir is None else str(tb_dir),
+        )
+        aux = torch.load(str(ckpt.with_suffix("")) + ".rng.pt", weights_only=False)
+        torch.set_rng_state(aux["torch_rng"])
+        np.random.set_state(aux["numpy_rng"])  # noqa: NPY002
+        inner = venv.unwrapped.venv
+        inner.reset(seed=cfg.seed)  # creates the generator, then restore its state
+        inner.np_random.bit_generator.state = aux["env_rng"]
+        inner._beta = aux["env_beta"]
+        model._last_obs = aux["last_obs"]
+        model._last_episode_starts = aux["last_episode_starts"]
+        log = ProgressLog(run / "progress.csv", resume_from_steps=start)
+    else:
+        if resume and (run / "checkpoints").exists():
+            pass  # nothing saved yet: start over in the same folder
+        start = 0
+        model = build_model(cfg, venv, tb_dir)
+        log = ProgressLog(run / "progress.csv")
+    callback = _make_callback(cfg, run, log, state, quiet)
+    remaining = cfg.total_steps - start
+    if remaining > 0:
+        model.learn(
+            total_timesteps=remaining,
+            callback=callback,
+            reset_num_timesteps=ckpt is None,
+            tb_log_name="PPO",
+        )
+    model.save(str(run / "model.zip"))
+    wall = state["wall_offset"] + time.perf_counter() - state["t0"]
+    venv.close()
+    return final_evaluation(
+        cfg,
+        run,
+        PolicySource(model),
+        env_steps=int(model.num_timesteps),
+        wall_time=wall,
+        first_success=state["first_success"],
+    )

@@ -1,0 +1,130 @@
+"""Speed of ``creep_env/CreepingGait-v0``: one episode vs one CartPole step, and the native
+vector environment vs ``SyncVectorEnv`` of the same environment.
+
+Run ``python benchmarks/bench_env.py`` (add ``--quick`` for a shorter run). It prints
+the measured numbers, the goals and pass/fail. Timings are the best of several repeats
+(``timeit`` style: the least disturbed run) on whatever machine runs it; they are not
+part of the test suite.
+
+Goals (issue 3):
+
+* one episode (``reset`` + ``step``) through ``gym.make`` costs no more than one step
+  of ``CartPole-v1`` through ``gym.make`` (ratio <= 1.0), both with their wrappers;
+* the native vector env with 1024 sub-environments is >= 50x faster than
+  ``SyncVectorEnv`` of the same environment and runs >= 1e6 env steps per second.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+import timeit
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import creep_env
+from creep_env.envs import ENV_ID
+
+
+def best_time(fn: Callable[[], Any], number: int, repeat: int) -> float:
+    """Best mean seconds per call over ``repeat`` runs of ``number`` calls."""
+    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
+
+
+def single_episode(number: int, repeat: int, **kwargs: Any) -> float:
+    """Seconds per episode (reset + step) through ``gym.make``."""
+    env = gym.make(ENV_ID, **kwargs)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(256)]
+    it = iter(range(10**12))
+
+    def episode() -> None:
+        env.reset()
+        env.step(actions[next(it) % 256])
+
+    return best_time(episode, number, repeat)
+
+
+def cartpole_step(number: int, repeat: int) -> float:
+    """Seconds per ``CartPole-v1`` step through ``gym.make`` (resets when done)."""
+    env = gym.make("CartPole-v1")
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    actions = rng.integers(0, 2, 256).tolist()
+    it = iter(range(10**12))
+
+    def step() -> None:
+        _, _, terminated, truncated, _ = env.step(actions[next(it) % 256])
+        if terminated or truncated:
+            env.reset()
+
+    return best_time(step, number, repeat)
+
+
+def vector_steps(mode: str, num_envs: int, steps: int, repeat: int, **kwargs: Any) -> float:
+    """Env steps per second of ``gym.make_vec`` in ``mode``."""
+    venv = gym.make_vec(ENV_ID, num_envs=num_envs, vectorization_mode=mode, **kwargs)
+    venv.reset(seed=0)
+    rng = np.random.default_rng(0)
+    acts = rng.uniform(-1, 1, (8, *venv.action_space.shape)).astype(np.float32)
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for k in range(steps):
+            venv.step(acts[k % 8])
+        best = min(best, (time.perf_counter() - t0) / steps)
+    venv.close()
+    return num_envs / best
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmarks and print the table; exit status 0 (it reports, never fails)."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    parser.add_argument("--num-envs", type=int, default=1024)
+    args = parser.parse_args(argv)
+    number, repeat = (2000, 3) if args.quick else (10000, 7)
+    n = args.num_envs
+
+    versions = f"creep_env {creep_env.__version__}, gymnasium {gym.__version__}"
+    print(f"{versions}, numpy {np.__version__}, Python {platform.python_version()}")
+    cart = cartpole_step(number, repeat)
+    ours = {
+        "default (full_info=True)": single_episode(number // 4, repeat),
+        "full_info=False": single_episode(number, repeat, full_info=False),
+        "raw, full_info=False": single_episode(number, repeat, encoding="raw", full_info=False),
+    }
+    print()
+    print("single environment through gym.make (goal: episode / CartPole step <= 1.0)")
+    print(f"  CartPole-v1 step                      {cart * 1e6:8.1f} us")
+    for name, t in ours.items():
+        ratio = t / cart
+        verdict = "PASS" if ratio <= 1.0 else "FAIL"
+        print(f"  episode, {name:<28} {t * 1e6:8.1f} us   ratio {ratio:5.2f}  {verdict}")
+
+    kw: dict[str, Any] = {"full_info": False}
+    sync_steps = max(2, 20 if not args.quick else 5)
+    sync = vector_steps("sync", n, sync_steps, 2 if args.quick else 3, **kw)
+    native = vector_steps("vector_entry_point", n, 50 if args.quick else 200, repeat, **kw)
+    native_raw = vector_steps(
+        "vector_entry_point", n, 50 if args.quick else 200, repeat, encoding="raw", **kw
+    )
+    print()
+    print(f"vector environments, {n} envs, full_info=False "
+          "(goals: native >= 50x sync and >= 1e6 env steps/s)")  # fmt: skip
+    print(f"  SyncVectorEnv                         {sync:12,.0f} env steps/s")
+    for name, rate in (("native, ordered", native), ("native, raw", native_raw)):
+        speedup = rate / sync
+        ok = speedup >= 50 and rate >= 1e6
+        print(f"  {name:<37} {rate:12,.0f} env steps/s   {speedup:6.1f}x sync  "
+              f"{'PASS' if ok else 'FAIL'}")  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,269 @@
+"""``creep train | evaluate | baseline | compare | demo``: the agents of ``agents/``.
+
+The handlers import ``agents`` (and through it torch and stable-baselines3) lazily,
+so the core commands work without the ``[train]`` extra.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["register"]
+
+_DEMO_MARKER = ".creep-demo"
+
+
+class AgentsCommandError(ValueError):
+    """A bad command-line argument of the agents commands (one line, exit status 2)."""
+
+
+def _need_train_extra() -> None:
+    try:
+        import stable_baselines3  # noqa: F401
+        import torch  # noqa: F401
+        import yaml  # noqa: F401
+    except ModuleNotFoundError as exc:
+        raise AgentsCommandError(
+            f"this command needs the [train] extra ({exc.name} is missing): "
+            "pip install 'creep_env[train]'"
+        ) from None
+
+
+def _argv() -> list[str]:
+    return ["creep", *sys.argv[1:]]
+
+
+def _load(args: argparse.Namespace, algo: str | None = None) -> Any:
+    from agents.config import load_config, parse_override
+
+    overrides = dict(parse_override(s) for s in (args.set or []))
+    if args.seed is not None:
+        if args.seed < 0:
+            raise AgentsCommandError(f"--seed must be >= 0, got {args.seed}")
+        overrides["seed"] = args.seed
+    if algo is not None:
+        overrides["algo"] = algo
+    return load_config(args.config, overrides)
+
+
+def _default_out(cfg: Any) -> Path:
+    return Path("runs") / str(cfg.name) / f"seed_{cfg.seed}"
+
+
+def _print_evaluation(ev: dict[str, Any], run_dir: Path) -> None:
+    from agents.evaluate import markdown_points
+
+    print(markdown_points(ev["points"]), end="")
+    verdict = "success" if ev["success"] else "no success"
+    reached = (
+        f"; met the criterion at {ev['steps_to_success']:,} env steps, "
+        f"{ev['wall_to_success']:.1f} s"
+        if ev.get("steps_to_success") is not None
+        else ""
+    )
+    print(
+        f"{verdict}: worst margin / optimum {ev['ratio_min']:.4f} over {len(ev['points'])} "
+        f"beta(s), {ev['env_steps']:,} env steps, {ev['wall_time']:.1f} s{reached}"
+    )
+    print(f"run folder: {run_dir}")
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    _need_train_extra()
+    from agents.config import config_from_dict, read_yaml
+    from agents.train import train
+
+    if args.resume is not None:
+        if args.config or args.set or args.seed is not None or args.out:
+            raise AgentsCommandError(
+                "--resume DIR takes the config from DIR/config.yaml; drop --config, --seed, "
+                "--set and --out"
+            )
+        run = Path(args.resume)
+        cfg_path = run / "config.yaml"
+        if not cfg_path.exists():
+            raise AgentsCommandError(f"--resume {run}: no config.yaml there (not a run folder)")
+        cfg = config_from_dict(read_yaml(cfg_path), str(cfg_path))
+        ev = train(cfg, run, argv=_argv(), resume=True, quiet=args.quiet)
+    else:
+        if not args.config:
+            raise AgentsCommandError("--config FILE is required (or --resume DIR)")
+        cfg = _load(args)
+        if cfg.algo != "ppo":
+            raise AgentsCommandError(
+                f"{args.config} is a {cfg.algo} config: use `creep baseline {cfg.algo}`"
+            )
+        run = Path(args.out) if args.out else _default_out(cfg)
+        ev = train(cfg, run, argv=_argv(), resume=False, quiet=args.quiet)
+    _print_evaluation(ev, run)
+    return 0
+
+
+def _cmd_baseline(args: argparse.Namespace) -> int:
+    _need_train_extra()
+    from agents.baselines import run_baseline
+
+    cfg = _load(args, algo=args.algo)
+    run = Path(args.out) if args.out else _default_out(cfg)
+    ev = run_baseline(cfg, run, argv=_argv(), quiet=args.quiet)
+    _print_evaluation(ev, run)
+    return 0
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    _need_train_extra()
+    import json
+
+    from agents.config import config_from_dict, read_yaml
+    from agents.evaluate import (
+        evaluate_points,
+        load_source,
+        make_task,
+        markdown_points,
+        plot_gaits,
+        summary_of,
+    )
+    from agents.runs import atomic_write_json, atomic_write_text
+
+    run = Path(args.run_dir)
+    cfg_path = run / "config.yaml"
+    if not cfg_path.exists():
+        raise AgentsCommandError(f"{run}: no config.yaml (not a run folder)")
+    cfg = config_from_dict(read_yaml(cfg_path), str(cfg_path))
+    betas = args.beta if args.beta else cfg.eval_betas()
+    for b in betas:
+        if not 0.75 < b < 1.0:
+            raise AgentsCommandError(f"--beta {b}: must be in (0.75, 1) (creeping gaits)")
+    source = load_source(run, cfg)
+    task = make_task(cfg)
+    points = evaluate_points(source, task, betas, cfg.eval.success_fraction)
+    out = Path(args.out) if args.out else run / "evaluate"
+    out.mkdir(parents=True, exist_ok=True)
+    data = {"run_dir": str(run), **summary_of(points), "points": points}
+    atomic_write_json(out / "evaluate.json", data)
+    atomic_write_text(out / "evaluate.md", markdown_points(points))
+    if not args.no_figure:
+        plot_gaits(task, points, out / "gait.png")
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(markdown_points(points), end="")
+        print(
+            f"success at {sum(p['success'] for p in points)}/{len(points)} betas; written to {out}"
+        )
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    _need_train_extra()
+    from agents.compare import compare_runs, markdown_table
+
+    out = Path(args.out)
+    summaries = compare_runs(args.run_dirs, out, figures=not args.no_figures)
+    print(markdown_table(summaries), end="")
+    print(f"written to {out}")
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    _need_train_extra()
+    from agents.baselines import run_baseline
+    from agents.compare import compare_runs, markdown_table
+    from agents.config import load_config
+    from agents.train import train
+
+    out = Path(args.out)
+    if out.exists():
+        if not (out / _DEMO_MARKER).exists():
+            raise AgentsCommandError(
+                f"--out {out} exists and is not a demo folder; choose another --out"
+            )
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    (out / _DEMO_MARKER).write_text("written by creep demo; removed by the next demo\n")
+    cfg = load_config(args.config, {"seed": args.seed})
+    print(f"demo: training {args.config} (seed {cfg.seed}, {cfg.total_steps:,} env steps)")
+    ev = train(cfg, out / "ppo", argv=_argv(), quiet=args.quiet)
+    _print_evaluation(ev, out / "ppo")
+    oracle = load_config(args.config, {"seed": args.seed, "algo": "oracle"})
+    run_baseline(oracle, out / "oracle", argv=_argv(), quiet=True)
+    summaries = compare_runs([out / "ppo", out / "oracle"], out / "compare")
+    print()
+    print(markdown_table(summaries), end="")
+    print(f"comparison with the analytic optimum written to {out / 'compare'}")
+    return 0 if ev["success"] else 1
+
+
+def register(sub: Any) -> None:
+    """Add ``train``, ``evaluate``, ``baseline``, ``compare`` and ``demo`` to ``creep``."""
+
+    def common(p: argparse.ArgumentParser, need_config: bool) -> None:
+        p.add_argument("--config", required=need_config, help="experiment config (YAML)")
+        p.add_argument("--seed", type=int, default=None, help="seed (overrides the config)")
+        p.add_argument(
+            "--set",
+            action="append",
+            metavar="KEY=VALUE",
+            help="override a config key, e.g. --set ppo.learning_rate=1e-3 (repeatable)",
+        )
+        p.add_argument("--out", default=None, help="run folder (default runs/NAME/seed_N)")
+        p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    p = sub.add_parser(
+        "train",
+        help="train PPO from a config into a run folder",
+        description="Train PPO (stable-baselines3) on creep_env/CreepingGait-v0. The run "
+        "folder gets the resolved config, the command, checkpoints, TensorBoard logs, the "
+        "learning curve (progress.csv), the model and the final evaluation.",
+    )
+    common(p, need_config=False)
+    p.add_argument("--resume", metavar="DIR", default=None, help="continue the run in DIR")
+    p.set_defaults(handler=_cmd_train)
+
+    p = sub.add_parser(
+        "baseline",
+        help="random search, CMA-ES or the exact oracle, with a run folder like train's",
+    )
+    p.add_argument("algo", choices=("random", "cma", "oracle"), help="which baseline")
+    common(p, need_config=True)
+    p.set_defaults(handler=_cmd_baseline)
+
+    p = sub.add_parser(
+        "evaluate",
+        help="the deterministic policy's gait at each beta, with its margin and gaps",
+        description="Evaluate a run's deterministic policy: sequence, gait name, margin, "
+        "gap to beta - 3/4 and to its sequence's Table I value, and a figure of the gait "
+        "next to Eq. 78's. Writes evaluate.json, evaluate.md and gait.png.",
+    )
+    p.add_argument("run_dir", help="run folder of creep train or creep baseline")
+    p.add_argument("--beta", type=float, nargs="+", help="duty factors (default: the config's)")
+    p.add_argument("--out", default=None, help="output folder (default RUN_DIR/evaluate)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--no-figure", action="store_true", help="skip gait.png")
+    p.set_defaults(handler=_cmd_evaluate)
+
+    p = sub.add_parser(
+        "compare",
+        help="one table and figures over runs and seeds",
+        description="Find finished runs in and below the given folders and write compare.md, "
+        "compare.json, margin_vs_beta.png and learning_curves.png.",
+    )
+    p.add_argument("run_dirs", nargs="+", help="run folders, or folders holding run folders")
+    p.add_argument("--out", default=os.path.join("runs", "compare"), help="output folder")
+    p.add_argument("--no-figures", action="store_true", help="tables only")
+    p.set_defaults(handler=_cmd_compare)
+
+    p = sub.add_parser(
+        "demo",
+        help="the main job: train the default config, evaluate, compare with the optimum",
+    )
+    p.add_argument("--config", default=os.path.join("configs", "default.yaml"))
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", default=os.path.join("runs", "demo"))
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=_cmd_demo)

@@ -1,0 +1,53 @@
+"""``creep sweep``: a grid of train/baseline runs on a process pool (see ``agents.sweep``)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+__all__ = ["register"]
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    try:
+        import yaml  # noqa: F401
+    except ModuleNotFoundError:
+        raise ValueError(
+            "creep sweep needs the [train] extra: pip install 'creep_env[train]'"
+        ) from None
+    from agents.sweep import expand, load_sweep, make_executor, run_sweep
+
+    if args.dry_run:
+        specs = expand(load_sweep(args.sweep))
+        for s in specs:
+            print(" ".join(s.argv()))
+        print(f"{len(specs)} runs")
+        return 0
+    executor = make_executor(args.backend, args.max_parallel)
+    results = run_sweep(args.sweep, executor, compare=not args.no_compare)
+    failed = [r for r in results if r.status == "failed"]
+    if failed:
+        raise ValueError(
+            f"{len(failed)} run(s) failed, first: {failed[0].run_dir}: {failed[0].error}"
+        )
+    return 0
+
+
+def register(sub: Any) -> None:
+    """Add ``sweep`` to the ``creep`` parser."""
+    p = sub.add_parser(
+        "sweep",
+        help="run a grid of experiments (resumable; finished runs are skipped)",
+        description="Expand a sweep file into runs (each a train or baseline run plus its "
+        "evaluation, with its own seed and overrides) and run them in a process pool. A run "
+        "is finished when its evaluation.json exists; a half-done run resumes from its last "
+        "checkpoint. Writes OUT/sweep.json and OUT/compare/.",
+    )
+    p.add_argument("sweep", help="sweep file (YAML)")
+    p.add_argument("--backend", choices=("local",), default="local", help="executor")
+    p.add_argument(
+        "--max-parallel", type=int, default=None, help="worker processes (default: cores)"
+    )
+    p.add_argument("--no-compare", action="store_true", help="skip creep compare at the end")
+    p.add_argument("--dry-run", action="store_true", help="list the runs' commands and stop")
+    p.set_defaults(handler=_cmd_sweep)

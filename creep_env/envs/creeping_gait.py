@@ -1,0 +1,501 @@
+"""``creep_env/CreepingGait-v0``: design one gait per episode, rewarded by its stability margin."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from creep_env.envs.encodings import (
+    DEFAULT_SNAP_TOL,
+    ENCODINGS,
+    Encoding,
+    check_geometry,
+    check_n_legs,
+    make_encoding,
+)
+from creep_env.envs.fast import Evaluator
+from creep_env.gait import GaitFormula, gait_name
+from creep_env.geometry import LegGeometry
+
+__all__ = ["CreepingGaitEnv", "GaitTask", "RewardKind"]
+
+RewardKind = Literal["longitudinal", "static"]
+REWARD_KINDS: tuple[str, ...] = ("longitudinal", "static")
+DEFAULT_BETA = 0.9
+DEFAULT_MARGIN_FLOOR = -1.0
+"""Reward floor, strides: patterns that do not straddle the x axis have margin -inf."""
+
+ObsArray = NDArray[np.float32]
+
+
+def _finite_float(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    f = float(value)
+    if not math.isfinite(f):
+        raise ValueError(f"{name} = {f} must be finite")
+    return f
+
+
+def _json_float(x: float) -> float | None:
+    """A plain float, or None for an infinite margin (JSON has no infinities)."""
+    return float(x) if math.isfinite(x) else None
+
+
+class GaitTask:
+    """Everything the single and the vector environment share: validated settings, the
+    encoding, the context distribution, optima (cached) and the reward of one gait.
+
+    The arguments are those of ``CreepingGaitEnv`` (see its Arguments table).
+    """
+
+    def __init__(
+        self,
+        *,
+        beta: float = DEFAULT_BETA,
+        beta_range: tuple[float, float] | None = None,
+        n_legs: int = 4,
+        encoding: str = "ordered",
+        geometry: LegGeometry | None = None,
+        reward: RewardKind = "longitudinal",
+        margin_floor: float = DEFAULT_MARGIN_FLOOR,
+        stride_length: float | None = None,
+        snap_tol: float = DEFAULT_SNAP_TOL,
+        full_info: bool = True,
+    ) -> None:
+        self.n_legs = check_n_legs(n_legs)
+        if encoding not in ENCODINGS:
+            raise ValueError(f"unknown encoding {encoding!r}; choose one of {', '.join(ENCODINGS)}")
+        self.beta = _finite_float("beta", beta)
+        if not 0.0 < self.beta <= 1.0:
+            raise ValueError(f"beta = {self.beta} must be in (0, 1] (a duty factor)")
+        if beta_range is None:
+            self.beta_range: tuple[float, float] | None = None
+            lo = hi = self.beta
+        else:
+            try:
+                lo_raw, hi_raw = beta_range
+            except (TypeError, ValueError):
+                raise ValueError(
+                    f"beta_range must be a pair (lo, hi), got {beta_range!r}"
+                ) from None
+            lo, hi = _finite_float("beta_range[0]", lo_raw), _finite_float("beta_range[1]", hi_raw)
+            if not lo < hi:
+                raise ValueError(
+                    f"beta_range = ({lo}, {hi}) is empty or inverted; need lo < hi "
+                    "(for a fixed duty factor pass beta= instead)"
+                )
+            if not (lo > 0.0 and hi <= 1.0):
+                raise ValueError(f"beta_range = ({lo}, {hi}) must lie in (0, 1]")
+            self.beta_range = (lo, hi)
+        self.beta_low, self.beta_high = lo, hi
+        self.creeping_threshold = 1.0 - 1.0 / self.n_legs
+        if encoding == "ordered" and lo < self.creeping_threshold:
+            raise ValueError(
+                f"the ordered encoding builds creeping gaits, which need beta >= 1 - 1/n = "
+                f"{self.creeping_threshold:g} (Eq. 35-37); got beta {lo}. Use "
+                "encoding='raw' for lower duty factors"
+            )
+        if reward not in REWARD_KINDS:
+            raise ValueError(f"reward = {reward!r}; choose one of {', '.join(REWARD_KINDS)}")
+        self.reward_kind: RewardKind = reward
+        self.margin_floor = _finite_float("margin_floor", margin_floor)
+        if self.margin_floor > 0.0:
+            raise ValueError(f"margin_floor = {self.margin_floor} must be <= 0 (strides)")
+        if stride_length is None:
+            self.stride_length: float | None = None
+            self.scale = 1.0
+        else:
+            self.stride_length = _finite_float("stride_length", stride_length)
+            if not self.stride_length > 0.0:
+                raise ValueError(f"stride_length = {self.stride_length} must be > 0")
+            self.scale = self.stride_length
+        if geometry is not None and not isinstance(geometry, LegGeometry):
+            raise ValueError(f"geometry must be a LegGeometry, got {type(geometry).__name__}")
+        self.geometry = LegGeometry.default(self.n_legs) if geometry is None else geometry
+        if self.geometry.n_legs != self.n_legs:
+            raise ValueError(f"geometry has {self.geometry.n_legs} legs but n_legs = {self.n_legs}")
+        check_geometry(self.geometry, hi)
+        if not isinstance(full_info, bool):
+            raise ValueError(f"full_info must be a bool, got {full_info!r}")
+        self.full_info = full_info
+        self.encoding_name = encoding
+        self.encoding: Encoding = make_encoding(
+            encoding, self.n_legs, self.geometry, snap_tol=snap_tol
+        )
+        default_ws = LegGeometry.default(4)
+        self.closed_form = self.n_legs == 4 and all(
+            self.geometry.workspace(leg) == default_ws.workspace(leg) for leg in range(1, 5)
+        )
+        """Quadruped with the paper's workspaces: optima from Table I (no LP)."""
+        self._evaluator = Evaluator(self.encoding.delta)
+        self._table_i: dict[tuple[str, float], float | None] = {}
+        self._optimum: dict[float, float | None] = {}
+        self._seq_optimum: dict[tuple[str, float], float | None] = {}
+
+    # ------------------------------------------------------------ contexts
+    def sample_beta(self, rng: np.random.Generator) -> float:
+        """This episode's duty factor: ``beta``, or a draw from ``beta_range`` rounded to
+        float32 (inward) so that the float32 observation is the exact context."""
+        if self.beta_range is None:
+            return self.beta
+        return float(self.round_inward(np.array([rng.uniform(self.beta_low, self.beta_high)]))[0])
+
+    def sample_betas(self, rng: np.random.Generator, size: int) -> NDArray[np.float64]:
+        """``size`` duty factors at once (vector environment)."""
+        if self.beta_range is None:
+            return np.full(size, self.beta)
+        return self.round_inward(rng.uniform(self.beta_low, self.beta_high, size))
+
+    def round_inward(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Round to float32, stepping back inside ``[beta_low, beta_high]`` if needed."""
+        b32 = u.astype(np.float32)
+        lo32 = b32.astype(np.float64) < self.beta_low
+        b32[lo32] = np.nextafter(b32[lo32], np.float32(np.inf))
+        hi32 = b32.astype(np.float64) > self.beta_high
+        b32[hi32] = np.nextafter(b32[hi32], np.float32(-np.inf))
+        out: NDArray[np.float64] = b32.astype(np.float64)
+        return out
+
+    def check_beta(self, value: Any) -> float:
+        """A duty factor passed in ``reset(options={"beta": ...})``."""
+        b = _finite_float("options['beta']", value)
+        if not 0.0 < b <= 1.0:
+            raise ValueError(f"options['beta'] = {b} must be in (0, 1]")
+        if self.encoding_name == "ordered" and b < self.creeping_threshold:
+            raise ValueError(
+                f"options['beta'] = {b} is below the creeping threshold "
+                f"{self.creeping_threshold:g} of the ordered encoding"
+            )
+        if b > self.beta_high:
+            check_geometry(self.geometry, b)
+        return b
+
+    # --------------------------------------------------------------- optima
+    def optimum(self, beta: float) -> float | None:
+        """Best minimum longitudinal margin of any regular creeping gait at ``beta``
+        (strides): ``beta - 3/4`` (Table I) for the paper's quadruped, else the oracle;
+        None where none exists (beta below ``1 - 1/n`` or ``beta = 1``)."""
+        if beta in self._optimum:
+            return self._optimum[beta]
+        value: float | None
+        if not self.creeping_threshold <= beta < 1.0:
+            value = None
+        elif self.closed_form:
+            from creep_env.paper import table_i_margin
+
+            value = table_i_margin("1423", beta)
+        else:
+            from creep_env.oracle import best_creeping_gait
+
+            res = best_creeping_gait(self.n_legs, beta, self.geometry)
+            value = res.margin if res.status == "optimal" else None
+        if len(self._optimum) > 65536:
+            self._optimum.clear()
+        self._optimum[beta] = value
+        return value
+
+    def sequence_optimum(self, sequence: str, beta: float) -> float | None:
+        """Best margin of the footfall ``sequence`` at ``beta`` within this geometry
+        (strides; the oracle's LP, cached). None where the sequence cannot creep."""
+        key = (sequence, beta)
+        if key in self._seq_optimum:
+            return self._seq_optimum[key]
+        value: float | None = None
+        if self.creeping_threshold <= beta < 1.0:
+            from creep_env.oracle import optimise_sequence
+
+            res = optimise_sequence(sequence, beta, self.geometry)
+            value = res.margin if res.status == "optimal" else None
+        if len(self._seq_optimum) > 65536:
+            self._seq_optimum.clear()
+        self._seq_optimum[key] = value
+        return value
+
+    def table_i(self, sequence: str, beta: float) -> float | None:
+        """Table I's value of ``sequence`` (quadrupeds, 3/4 <= beta < 1), else None. It
+        assumes only Eq. 50-51, no workspaces: in the default geometry (strokes of one
+        stride) 1342 and 1243 cannot reach it, see ``sequence_optimum``."""
+        key = (sequence, beta)
+        if key in self._table_i:
+            return self._table_i[key]
+        value: float | None = None
+        if self.n_legs == 4 and 0.75 <= beta < 1.0:
+            from creep_env.paper import table_i_margin
+
+            value = table_i_margin(sequence, beta)
+        if len(self._table_i) > 65536:
+            self._table_i.clear()
+        self._table_i[key] = value
+        return value
+
+    # --------------------------------------------------------------- reward
+    def evaluate(
+        self, beta: float, gamma: list[float], delta: list[float], phi: list[float]
+    ) -> tuple[float, dict[str, Any]]:
+        """Reward and info of the regular gait ``(beta, gamma, delta, phi)`` (lists)."""
+        full = self.full_info
+        want_static = full or self.reward_kind == "static"
+        fast = self._evaluator if delta == self._evaluator.delta else Evaluator(delta)
+        m_long, m_static, creeping, singular, seq = fast(beta, gamma, phi, want_static)
+        margin = m_static if self.reward_kind == "static" and m_static is not None else m_long
+        floored = not margin >= self.margin_floor
+        reward = (self.margin_floor if floored else margin) * self.scale
+        optimum = self.optimum(beta) if full or self.closed_form else None
+        regret = (
+            optimum * self.scale - reward
+            if optimum is not None and self.reward_kind == "longitudinal"
+            else None
+        )
+        n = self.n_legs
+        info: dict[str, Any] = {
+            "beta": beta,
+            "gait": {"beta": [beta] * n, "gamma": gamma, "delta": list(delta), "phi": phi},
+            "sequence": seq,
+            "gait_name": gait_name(seq) if n == 4 else seq,
+            "creeping": creeping,
+            "singular": singular,
+            "interference": False,
+            "margin_longitudinal": _json_float(m_long),
+            "margin_static": None if m_static is None else _json_float(m_static),
+            "floored": floored,
+            "optimum": optimum,
+            "sequence_optimum": self.sequence_optimum(seq, beta) if full else None,
+            "table_i": self.table_i(seq, beta),
+            "regret": regret,
+        }
+        return reward, info
+
+    def evaluate_gait(self, gait: GaitFormula) -> tuple[float, dict[str, Any]]:
+        """Reward and info of a regular ``GaitFormula`` (as the encoding decodes it)."""
+        return self.evaluate(gait.beta[0], list(gait.gamma), list(gait.delta), list(gait.phi))
+
+    def observation_space(self) -> spaces.Box:
+        """``Box(0, 1, (1,), float32)``: the duty factor."""
+        return spaces.Box(0.0, 1.0, (1,), dtype=np.float32)
+
+
+class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
+    r"""## Description
+
+    Design a creeping gait for an n-legged walking machine (McGhee & Frank 1968). One
+    episode is one gait design: ``reset`` gives the context (the duty factor beta, the
+    fraction of the cycle each foot is on the ground), one ``step`` takes a whole gait
+    -- footfall order, timing and foot placements -- and returns its exact minimum
+    longitudinal stability margin over the cycle (Def. 10, Eq. 6) as the reward. The
+    best any gait can reach is ``beta - 3/4`` strides for the quadruped (the crawl 1423
+    of Eq. 38, Theorem 6); ``info["regret"]`` says how far the action fell short.
+
+    Legs: odd on the left, even on the right, front to back in pairs (quadruped: 1 left
+    front, 2 right front, 3 left hind, 4 right hind). Lengths in strides, time in cycles.
+
+    ## Action Space
+
+    A ``Box(-1, 1, (d,), float32)``; see ``creep_env.envs.encodings`` for the formulas.
+    Actions outside the box are clipped; a non-finite entry raises ``ValueError``.
+    Every leg's stroke stays in its own workspace of the ``LegGeometry`` (disjoint along
+    x), so feet never interfere (Eq. 50-51).
+
+    ``encoding="ordered"``, d = 3n - 1 (n = 4 shown; creeping by construction):
+
+    | Index | Action                      | Min | Max |
+    |-------|-----------------------------|-----|-----|
+    | 0     | sort key of leg 2           | -1  | 1   |
+    | 1     | sort key of leg 3           | -1  | 1   |
+    | 2     | sort key of leg 4           | -1  | 1   |
+    | 3     | weight of touchdown gap 1   | -1  | 1   |
+    | 4     | weight of touchdown gap 2   | -1  | 1   |
+    | 5     | weight of touchdown gap 3   | -1  | 1   |
+    | 6     | weight of touchdown gap 4   | -1  | 1   |
+    | 7     | placement of leg 1          | -1  | 1   |
+    | 8     | placement of leg 2          | -1  | 1   |
+    | 9     | placement of leg 3          | -1  | 1   |
+    | 10    | placement of leg 4          | -1  | 1   |
+
+    Legs 2..n touch down after leg 1 in ascending key order; gap k is
+    ``(1 - beta) + w_k (1 - n (1 - beta))`` with ``w = (a + 1)/2`` normalised;
+    placement ``a`` puts the touchdown at ``gamma = lo + beta + (hi - lo - beta)(a + 1)/2``.
+
+    ``encoding="raw"``, d = 2n - 1 (the gait formula itself, n = 4 shown):
+
+    | Index | Action                      | Min | Max |
+    |-------|-----------------------------|-----|-----|
+    | 0     | phase of leg 2              | -1  | 1   |
+    | 1     | phase of leg 3              | -1  | 1   |
+    | 2     | phase of leg 4              | -1  | 1   |
+    | 3     | placement of leg 1          | -1  | 1   |
+    | 4     | placement of leg 2          | -1  | 1   |
+    | 5     | placement of leg 3          | -1  | 1   |
+    | 6     | placement of leg 4          | -1  | 1   |
+
+    ``phi = (a + 1)/2``; a touchdown within ``snap_tol`` cycles of another leg's lift-off
+    is placed exactly at it (the optimum is singular, and float32 cannot hit it).
+
+    ## Observation Space
+
+    A ``Box(0, 1, (1,), float32)``: the episode's context.
+
+    | Index | Observation          | Min | Max |
+    |-------|----------------------|-----|-----|
+    | 0     | duty factor beta     | 0   | 1   |
+
+    With ``beta_range`` the drawn beta is rounded to float32, so the observation is the
+    exact context.
+
+    ## Rewards
+
+    ``reward = L * max(m(k), margin_floor)`` where ``m(k)`` is the gait's exact minimum
+    longitudinal margin over the cycle in strides (``reward="static"``: the static margin,
+    Def. 4), ``L = stride_length`` (1 if None). A pattern that does not straddle the x
+    axis (e.g. two feet of one side lifted) has margin ``-inf`` and is floored;
+    ``info["floored"]`` says so. No shaping.
+
+    ## Starting State
+
+    beta is ``beta``, or drawn uniformly from ``beta_range`` with ``self.np_random``
+    (seeded by ``reset(seed=...)``); ``reset(options={"beta": b})`` sets it for one
+    episode.
+
+    ## Episode End
+
+    Every episode is one step: ``terminated=True`` after the step, never truncated (no
+    time limit). The observation returned by ``step`` is the finished episode's context.
+
+    ## Info
+
+    ``step`` returns plain JSON-ready values: ``beta``; ``gait`` (dict of lists ``beta``,
+    ``gamma``, ``delta``, ``phi``: ``GaitFormula.from_dict`` rebuilds it); ``sequence``
+    ("1423"); ``gait_name`` ("crawl" for 1423); ``creeping``; ``singular``;
+    ``interference`` (Eq. 50-51: always False, by construction: the geometry's same-side
+    workspaces are checked to be disjoint at construction); ``margin_longitudinal`` and
+    ``margin_static`` (strides, unfloored, unscaled; None for ``-inf``; ``margin_static``
+    None if not computed); ``floored``;
+    ``optimum`` (best longitudinal margin any creeping gait reaches at beta in this
+    geometry, strides: ``beta - 3/4`` (Table I, Eq. 41) for the default quadruped, else the
+    oracle; None below ``1 - 1/n``, at beta = 1, or without ``full_info`` where it needs
+    the oracle); ``sequence_optimum`` (best of this footfall sequence in this geometry,
+    the oracle's LP, cached; None without ``full_info``); ``table_i`` (quadruped: Table I's
+    value of the sequence, which assumes no workspaces, else None); ``regret``
+    (``L * optimum - reward``, reward units; None for the static reward or without an
+    optimum). ``reset`` returns ``{"beta": beta}``.
+
+    ## Arguments
+
+    | Parameter | Type | Default | Description |
+    |-----------|------|---------|-------------|
+    | beta | float | 0.9 | duty factor in (0, 1] |
+    | beta_range | tuple[float, float] \| None | None | draw beta from U(lo, hi) per episode |
+    | n_legs | int | 4 | number of legs, even, >= 4 |
+    | encoding | str | "ordered" | action encoding: "ordered" or "raw" |
+    | geometry | LegGeometry \| None | None | foot workspaces; None: LegGeometry.default(n_legs) |
+    | reward | str | "longitudinal" | margin: "longitudinal" (Def. 10), "static" (Def. 4) |
+    | margin_floor | float | -1.0 | reward floor, strides (<= 0) |
+    | stride_length | float \| None | None | stride lambda (e.g. m): reward = lambda * margin |
+    | snap_tol | float | 1e-06 | raw encoding: snap tolerance, cycles (0: off) |
+    | full_info | bool | True | also margin_static and the oracle's optima |
+    | render_mode | str \| None | None | "rgb_array" or "ansi" |
+
+    ``beta_range`` overrides ``beta``. The ordered encoding needs ``beta >= 1 - 1/n`` (3/4
+    for a quadruped); the raw encoding accepts any beta in (0, 1] (below the threshold no
+    gait is creeping, and the margin is negative). Bad values raise ``ValueError`` at
+    construction.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 1}  # noqa: RUF012
+
+    def __init__(
+        self,
+        *,
+        beta: float = DEFAULT_BETA,
+        beta_range: tuple[float, float] | None = None,
+        n_legs: int = 4,
+        encoding: str = "ordered",
+        geometry: LegGeometry | None = None,
+        reward: RewardKind = "longitudinal",
+        margin_floor: float = DEFAULT_MARGIN_FLOOR,
+        stride_length: float | None = None,
+        snap_tol: float = DEFAULT_SNAP_TOL,
+        full_info: bool = True,
+        render_mode: str | None = None,
+    ) -> None:
+        self.task = GaitTask(
+            beta=beta,
+            beta_range=beta_range,
+            n_legs=n_legs,
+            encoding=encoding,
+            geometry=geometry,
+            reward=reward,
+            margin_floor=margin_floor,
+            stride_length=stride_length,
+            snap_tol=snap_tol,
+            full_info=full_info,
+        )
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode = {render_mode!r}; choose one of "
+                f"{', '.join(self.metadata['render_modes'])} or None"
+            )
+        self.render_mode = render_mode
+        self.encoding = self.task.encoding
+        self.action_space = self.encoding.action_space
+        self.observation_space: spaces.Box = self.task.observation_space()  # type: ignore[assignment]
+        self._beta: float | None = None
+        self._last: tuple[GaitFormula, dict[str, Any], float] | None = None
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[ObsArray, dict[str, Any]]:
+        """Start an episode: draw (or set) the duty factor; observation ``[beta]``."""
+        super().reset(seed=seed)
+        if options and "beta" in options:
+            beta = self.task.check_beta(options["beta"])
+        else:
+            beta = self.task.sample_beta(self.np_random)
+        self._beta = beta
+        self._last = None
+        return np.array([beta], dtype=np.float32), {"beta": beta}
+
+    def step(
+        self, action: NDArray[np.float32]
+    ) -> tuple[ObsArray, SupportsFloat, bool, bool, dict[str, Any]]:
+        """Evaluate one gait; the episode ends (``terminated=True``)."""
+        beta = self._beta
+        if beta is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        enc = self.encoding
+        gamma, phi = enc.decode_floats(enc.clean(action), beta)
+        reward, info = self.task.evaluate(beta, gamma, enc.delta, phi)
+        if self.render_mode is not None:
+            self._last = (GaitFormula(beta, gamma, enc.delta, phi), info, reward)
+        return np.array([beta], dtype=np.float32), reward, True, False, info
+
+    def render(self) -> NDArray[np.uint8] | str | None:
+        """``rgb_array``: support patterns, gait diagram and margin over the cycle of the
+        last gait (uint8 ``(H, W, 3)``); ``ansi``: a text summary."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; returning None")
+            return None
+        if self._last is None:
+            beta = self._beta if self._beta is not None else self.task.beta
+            if self.render_mode == "ansi":
+                return f"creeping gait design, beta = {beta:.4f}: no gait yet\n"
+            from creep_env.envs.render import render_blank
+
+            return render_blank(beta)
+        gait, info, reward = self._last
+        if self.render_mode == "ansi":
+            from creep_env.envs.render import ansi_summary
+
+            return ansi_summary(gait, info, reward)
+        from creep_env.envs.render import render_gait
+
+        return render_gait(gait, info, reward)

@@ -1,0 +1,497 @@
+"""Action encodings: a point of ``[-1, 1]^d`` -> a regular kinematic gait formula (Def. 9).
+
+Two encodings, chosen by name (``make_encoding``):
+
+``"ordered"`` (``d = 3n - 1``): the footfall order, the timing and the placements are
+separate parts of the action.
+
+* ``a[0 : n-1]`` are sort keys of legs ``2..n``: the legs touch down after leg 1 in
+  ascending key order (``argsort``; ties go to the lower leg number).
+* ``a[n-1 : 2n-1]`` are gap weights ``w_k = (a_k + 1) / 2``, normalised to sum 1
+  (all ``-1`` gives equal weights). The ``k``-th touchdown gap of the cycle is
+  ``(1 - beta) + w_k (1 - n (1 - beta))``: every gap is at least one swing time, so
+  the gait is creeping (at most one foot in the air, Def. 5) by construction. A zero
+  weight places the next touchdown exactly at a lift-off (the singular optimum of
+  Theorem 6). Eq. 38's crawl 1423 has gaps ``(beta - 1/2, 1 - beta, beta - 1/2,
+  1 - beta)``, i.e. weights ``(1/2, 0, 1/2, 0)``: actions ``(0, -1, 0, -1)``.
+  Needs ``beta >= 1 - 1/n`` (below it no creeping gait exists).
+* ``a[2n-1 : 3n-1]`` are placements, one per leg (see below).
+
+``"raw"`` (``d = 2n - 1``): the action is the gait formula itself.
+
+* ``a[0 : n-1]`` are the touchdown phases ``phi_i = (a_i + 1) / 2`` of legs
+  ``2..n`` (``phi = 1`` wraps to 0); the footfall order follows from them.
+* ``a[n-1 : 2n-1]`` are placements.
+* **Snap.** The optimal gaits are singular: a foot touches down at the instant another
+  is lifted (Theorem 6). A float32 action cannot hit ``phi_3 = beta`` for an arbitrary
+  beta, and a touchdown 1e-8 cycles late leaves two feet of one side in the air, a
+  pattern that does not straddle the x axis (margin ``-inf``). The raw decoder
+  therefore places every touchdown that lies within ``snap_tol`` (default ``1e-6``
+  cycles, about 30 float32 steps) of another leg's lift-off exactly at that lift-off
+  (if the touchdown is leg 1's, which is fixed at ``t = 0``, the other leg's phase
+  moves instead so that it lifts off at ``t = 0``). Snaps are resolved outward from
+  leg 1 (a phase moves only relative to an already fixed one), so chains such as
+  Eq. 38's ``phi_4 = phi_2 + beta - 1`` come out exact. ``snap_tol=0`` disables it.
+  Any beta in ``(0, 1]`` is allowed; below ``1 - 1/n`` the gait cannot be creeping.
+
+Placements (both encodings): the foot of leg ``i`` touches down at
+``gamma_i = lo_i + beta + (hi_i - lo_i - beta) (a + 1) / 2`` in the leg's workspace
+``[lo_i, hi_i]`` of the ``LegGeometry``, so the whole stroke ``[gamma_i - beta,
+gamma_i]`` stays inside it. Workspaces of same-side neighbours are disjoint along x,
+so the feet never interfere (Eq. 50-51) by construction. ``delta`` is the geometry's
+``+-half_width`` (Eq. 23). For the default quadruped geometry (front ``[0, 1]``, hind
+``[-1, 0]``) Eq. 78's ``gamma = (beta, beta, 0, 0)`` is placement ``(-1, -1, 1, 1)``
+and Eq. 38 with ``a = 1/2`` is placement ``(0, 0, 0, 0)``.
+
+Actions outside ``[-1, 1]`` are clipped; non-finite entries raise ``ValueError``.
+``decode`` works in plain Python floats (the single environment's hot path);
+``decode_batch`` does the same arithmetic in the same order on arrays, so both give
+bit-identical gaits.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import ArrayLike, NDArray
+
+from creep_env.gait import GaitFormula
+from creep_env.geometry import LegGeometry
+
+__all__ = [
+    "DEFAULT_SNAP_TOL",
+    "ENCODINGS",
+    "Encoding",
+    "OrderedEncoding",
+    "RawEncoding",
+    "make_encoding",
+]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+GaitArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+
+DEFAULT_SNAP_TOL = 1e-6
+"""Raw encoding: touchdowns this close (cycles) to another leg's lift-off are snapped to it."""
+
+_BELOW_ONE = math.nextafter(1.0, 0.0)
+
+
+def _wrap(x: float) -> float:
+    """``x mod 1`` in ``[0, 1)`` (Python's ``%`` can round ``-1e-17 % 1`` up to 1.0)."""
+    r = x % 1.0
+    return 0.0 if r >= 1.0 else r
+
+
+def _wrap_array(x: FloatArray) -> FloatArray:
+    r: FloatArray = np.mod(x, 1.0)
+    r[r >= 1.0] = 0.0
+    return r
+
+
+def check_geometry(geometry: LegGeometry, beta_max: float) -> None:
+    """Raise ``ValueError`` unless every stroke of length ``beta_max`` fits its workspace
+    and same-side neighbours' workspaces are disjoint along x (no interference)."""
+    n = geometry.n_legs
+    for leg in range(1, n + 1):
+        lo, hi = geometry.workspace(leg)
+        if hi - lo < beta_max:
+            raise ValueError(
+                f"leg {leg}'s workspace [{lo}, {hi}] is shorter than the stroke "
+                f"beta = {beta_max} strides; use a geometry with reach >= beta/2"
+            )
+    for leg in range(1, n - 1):
+        front_lo = geometry.workspace(leg)[0]
+        hind_hi = geometry.workspace(leg + 2)[1]
+        if hind_hi > front_lo:
+            raise ValueError(
+                f"workspaces of legs {leg} and {leg + 2} (same side) overlap along x "
+                f"({hind_hi} > {front_lo}); the feet could interfere (Eq. 50-51): use "
+                "disjoint workspaces"
+            )
+
+
+class Encoding(ABC):
+    """Maps actions in ``[-1, 1]^dim`` to regular gait formulas of ``n_legs`` legs.
+
+    Attributes:
+        name: the encoding's name for ``make_encoding``.
+        n_legs: number of legs n.
+        geometry: the foot workspaces the placements live in.
+        dim: action dimension d.
+        delta: lateral foot positions (Eq. 23), one per leg.
+        action_space: ``Box(-1, 1, (d,), float32)``.
+    """
+
+    name: ClassVar[str]
+
+    def __init__(self, n_legs: int, geometry: LegGeometry) -> None:
+        if geometry.n_legs != n_legs:
+            raise ValueError(f"geometry has {geometry.n_legs} legs, the encoding {n_legs}")
+        self.n_legs = n_legs
+        self.geometry = geometry
+        self.dim = self._dim()
+        self.action_space = spaces.Box(-1.0, 1.0, (self.dim,), dtype=np.float32)
+        ws = [geometry.workspace(leg) for leg in range(1, n_legs + 1)]
+        self._lo = [lo for lo, _ in ws]
+        self._span = [hi - lo for lo, hi in ws]
+        self.delta = list(geometry.delta())
+        self._lo_arr = np.array(self._lo, dtype=np.float64)
+        self._span_arr = np.array(self._span, dtype=np.float64)
+        self._delta_arr = np.array(self.delta, dtype=np.float64)
+
+    @abstractmethod
+    def _dim(self) -> int: ...
+
+    @abstractmethod
+    def labels(self) -> list[str]:
+        """Meaning of each action component, for documentation."""
+
+    # --------------------------------------------------------------- checks
+    def clean(self, action: Any) -> list[float]:
+        """The action as a list of floats, clipped to ``[-1, 1]``.
+
+        Raises:
+            ValueError: wrong size, or a non-finite entry.
+        """
+        vals = action.tolist() if isinstance(action, np.ndarray) else list(action)
+        if len(vals) != self.dim or (vals and isinstance(vals[0], list)):
+            raise ValueError(
+                f"action must have shape ({self.dim},), got {np.shape(action)} "
+                f"({self.name} encoding, {self.n_legs} legs)"
+            )
+        out: list[float] = []
+        for v in vals:
+            f = float(v)
+            if not math.isfinite(f):
+                raise ValueError(f"action has a non-finite entry ({f}): {vals}")
+            out.append(-1.0 if f < -1.0 else (1.0 if f > 1.0 else f))
+        return out
+
+    def clean_batch(self, actions: ArrayLike) -> FloatArray:
+        """``(B, dim)`` float64 copy of ``actions``, clipped; raises like ``clean``."""
+        a = np.array(actions, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] != self.dim:
+            raise ValueError(f"actions must have shape (B, {self.dim}), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError("actions have non-finite entries")
+        np.clip(a, -1.0, 1.0, out=a)
+        return a
+
+    # ------------------------------------------------------------ placements
+    def _gamma(self, acts: list[float], beta: float) -> list[float]:
+        return [
+            lo + beta + (span - beta) * ((a + 1.0) * 0.5)
+            for lo, span, a in zip(self._lo, self._span, acts, strict=True)
+        ]
+
+    def _gamma_batch(self, acts: FloatArray, beta: FloatArray) -> FloatArray:
+        b = beta[:, None]
+        out: FloatArray = self._lo_arr + b + (self._span_arr - b) * ((acts + 1.0) * 0.5)
+        return out
+
+    def _placement_action(self, gait: GaitFormula) -> list[float]:
+        beta = gait.beta[0]
+        out = []
+        for lo, span, g in zip(self._lo, self._span, gait.gamma, strict=True):
+            free = span - beta
+            out.append(0.0 if free <= 0.0 else 2.0 * (g - lo - beta) / free - 1.0)
+        return out
+
+    # ------------------------------------------------------------- decoding
+    @abstractmethod
+    def decode_floats(self, acts: list[float], beta: float) -> tuple[list[float], list[float]]:
+        """``(gamma, phi)`` as lists from a cleaned action (no validation)."""
+
+    def decode(self, action: Any, beta: float) -> GaitFormula:
+        """The gait formula of one action at duty factor ``beta`` (clipped first)."""
+        gamma, phi = self.decode_floats(self.clean(action), float(beta))
+        return GaitFormula(beta, gamma, self.delta, phi)
+
+    @abstractmethod
+    def _decode_arrays(self, acts: FloatArray, beta: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``(gamma, phi)`` arrays from cleaned ``(B, dim)`` actions."""
+
+    def decode_batch(self, actions: ArrayLike, beta: ArrayLike) -> GaitArrays:
+        """Decode ``(B, dim)`` actions with duty factors ``beta`` (``(B,)`` or a scalar).
+
+        Returns:
+            ``(beta, gamma, delta, phi)``, each ``(B, n)`` float64, ready for
+            ``creep_env.batch.batch_min_longitudinal_margin``; row ``b`` equals
+            ``decode(actions[b], beta[b])`` bit for bit.
+        """
+        a = self.clean_batch(actions)
+        bsz = a.shape[0]
+        b = np.broadcast_to(np.asarray(beta, dtype=np.float64), (bsz,)).copy()
+        gamma, phi = self._decode_arrays(a, b)
+        n = self.n_legs
+        return (
+            np.repeat(b[:, None], n, axis=1),
+            gamma,
+            np.repeat(self._delta_arr[None, :], bsz, axis=0),
+            phi,
+        )
+
+    @abstractmethod
+    def encode(self, gait: GaitFormula) -> NDArray[np.float32]:
+        """An action (float32) that decodes to ``gait`` (exact where the gait's numbers
+        are representable, e.g. Eq. 38 and Eq. 78; otherwise to float32 precision).
+
+        Raises:
+            ValueError: the gait is not regular, has another number of legs, or lies
+                outside what the encoding can express.
+        """
+
+    def _check_encodable(self, gait: GaitFormula) -> float:
+        if gait.n_legs != self.n_legs:
+            raise ValueError(f"gait has {gait.n_legs} legs, the encoding {self.n_legs}")
+        if not gait.is_regular:
+            raise ValueError("only regular gaits (all beta_i equal) can be encoded")
+        beta = gait.beta[0]
+        for leg, (lo, span, g) in enumerate(zip(self._lo, self._span, gait.gamma, strict=True)):
+            if not lo + beta - 1e-12 <= g <= lo + span + 1e-12:
+                raise ValueError(
+                    f"leg {leg + 1}'s stroke [{g - beta}, {g}] leaves its workspace "
+                    f"[{lo}, {lo + span}]"
+                )
+        return beta
+
+
+class OrderedEncoding(Encoding):
+    """Order (n-1 sort keys), timing (n gap weights), placements (n); see the module."""
+
+    name = "ordered"
+
+    def _dim(self) -> int:
+        return 3 * self.n_legs - 1
+
+    def labels(self) -> list[str]:
+        n = self.n_legs
+        return (
+            [f"sort key of leg {leg}" for leg in range(2, n + 1)]
+            + [f"weight of touchdown gap {k + 1}" for k in range(n)]
+            + [f"placement of leg {leg}" for leg in range(1, n + 1)]
+        )
+
+    def decode_floats(self, acts: list[float], beta: float) -> tuple[list[float], list[float]]:
+        n = self.n_legs
+        keys = acts[: n - 1]
+        order = sorted(range(1, n), key=lambda i: (keys[i - 1], i))
+        raw = [(a + 1.0) * 0.5 for a in acts[n - 1 : 2 * n - 1]]
+        total = 0.0
+        for r in raw:
+            total += r
+        air = 1.0 - beta
+        free = 1.0 - n * air
+        phi = [0.0] * n
+        t = 0.0
+        for k in range(n - 1):
+            w = 1.0 / n if total == 0.0 else raw[k] / total
+            t = t + (air + w * free)
+            phi[order[k]] = t if t < 1.0 else _BELOW_ONE
+        return self._gamma(acts[2 * n - 1 :], beta), phi
+
+    def _decode_arrays(self, acts: FloatArray, beta: FloatArray) -> tuple[FloatArray, FloatArray]:
+        n = self.n_legs
+        bsz = acts.shape[0]
+        order = np.argsort(acts[:, : n - 1], axis=1, kind="stable") + 1
+        raw = (acts[:, n - 1 : 2 * n - 1] + 1.0) * 0.5
+        total = np.zeros(bsz)
+        for k in range(n):
+            total = total + raw[:, k]
+        zero = total == 0.0
+        safe = np.where(zero, 1.0, total)
+        air = 1.0 - beta
+        free = 1.0 - n * air
+        phi = np.zeros((bsz, n))
+        t = np.zeros(bsz)
+        rows = np.arange(bsz)
+        for k in range(n - 1):
+            w = np.where(zero, 1.0 / n, raw[:, k] / safe)
+            t = t + (air + w * free)
+            phi[rows, order[:, k]] = np.where(t < 1.0, t, _BELOW_ONE)
+        return self._gamma_batch(acts[:, 2 * n - 1 :], beta), phi
+
+    def encode(self, gait: GaitFormula) -> NDArray[np.float32]:
+        beta = self._check_encodable(gait)
+        n = self.n_legs
+        if not gait.is_creeping:
+            raise ValueError("the ordered encoding only expresses creeping gaits")
+        seq = gait.sequence_legs
+        rank = {leg: k for k, leg in enumerate(seq)}
+        keys = [-1.0 + 2.0 * rank[leg] / n for leg in range(2, n + 1)]
+        times = [gait.phi[leg - 1] for leg in seq] + [1.0]
+        free = 1.0 - n * (1.0 - beta)
+        if free <= 0.0:
+            weights = [-1.0] * n
+        else:
+            w = [(times[k + 1] - times[k] - (1.0 - beta)) / free for k in range(n)]
+            weights = [2.0 * max(0.0, x) - 1.0 for x in w]
+        return np.array(keys + weights + self._placement_action(gait), dtype=np.float32)
+
+
+class RawEncoding(Encoding):
+    """Phases of legs 2..n and placements, with touchdowns snapped to lift-offs."""
+
+    name = "raw"
+
+    def __init__(
+        self, n_legs: int, geometry: LegGeometry, snap_tol: float = DEFAULT_SNAP_TOL
+    ) -> None:
+        if not (math.isfinite(snap_tol) and 0.0 <= snap_tol < 0.25):
+            raise ValueError(f"snap_tol = {snap_tol} must be in [0, 0.25) cycles")
+        self.snap_tol = float(snap_tol)
+        super().__init__(n_legs, geometry)
+
+    def _dim(self) -> int:
+        return 2 * self.n_legs - 1
+
+    def labels(self) -> list[str]:
+        n = self.n_legs
+        return [f"phase of leg {leg}" for leg in range(2, n + 1)] + [
+            f"placement of leg {leg}" for leg in range(1, n + 1)
+        ]
+
+    def _snap(self, phi: list[float], beta: float) -> list[float]:
+        n = self.n_legs
+        tol = self.snap_tol
+        lift = [_wrap(p + beta) for p in phi]
+        link = [[False] * n for _ in range(n)]  # link[i][j]: TD of j near LO of i
+        pending = [False] * n
+        for i in range(n):
+            for j in range(n):
+                if i != j:
+                    d = abs(phi[j] - lift[i])
+                    if min(d, 1.0 - d) <= tol:
+                        link[i][j] = True
+                        pending[i] = pending[j] = True
+        if not any(pending):
+            return phi
+        out = list(phi)
+        fixed = [not p for p in pending]
+        fixed[0] = True
+        while not all(fixed):
+            f0 = list(fixed)
+            progress = False
+            for j in range(1, n):
+                if f0[j]:
+                    continue
+                for i in range(n):
+                    if not f0[i]:
+                        continue
+                    if link[i][j]:
+                        out[j] = _wrap(out[i] + beta)
+                    elif link[j][i]:
+                        out[j] = _wrap(out[i] - beta)
+                    else:
+                        continue
+                    fixed[j] = progress = True
+                    break
+            if not progress:
+                fixed[fixed.index(False)] = True
+        return out
+
+    def decode_floats(self, acts: list[float], beta: float) -> tuple[list[float], list[float]]:
+        n = self.n_legs
+        phi = [0.0] + [_wrap((a + 1.0) * 0.5) for a in acts[: n - 1]]
+        if self.snap_tol > 0.0:
+            phi = self._snap(phi, beta)
+        return self._gamma(acts[n - 1 :], beta), phi
+
+    def _snap_arrays(self, phi: FloatArray, beta: FloatArray) -> FloatArray:
+        n = self.n_legs
+        bsz = phi.shape[0]
+        b = beta[:, None]
+        lift = _wrap_array(phi + b)
+        d = np.abs(phi[:, None, :] - lift[:, :, None])  # [b, i, j] = |TD_j - LO_i|
+        link: BoolArray = np.less_equal(np.minimum(d, 1.0 - d), self.snap_tol)
+        link[:, np.arange(n), np.arange(n)] = False
+        pending: BoolArray = np.logical_or(link.any(axis=1), link.any(axis=2))
+        if not pending.any():
+            return phi
+        out = phi.copy()
+        fixed: BoolArray = np.logical_not(pending)
+        fixed[:, 0] = True
+        link_t = link.transpose(0, 2, 1)  # [b, i, j] = link[b, j, i]
+        rows = np.arange(bsz)[:, None]
+        legs = np.arange(n)[None, :]
+        for _ in range(2 * n):
+            if fixed.all():
+                break
+            f0 = fixed.copy()
+            a_ok = link & f0[:, :, None]
+            b_ok = link_t & f0[:, :, None]
+            cand = (a_ok | b_ok) & ~f0[:, None, :]
+            has: BoolArray = np.any(cand, axis=1)  # (B, n) over j
+            i_first = np.argmax(cand, axis=1)  # lowest fixed i for each j
+            use_a = a_ok[rows, i_first, legs]
+            base = out[rows, i_first]
+            val = np.where(use_a, _wrap_array(base + b), _wrap_array(base - b))
+            out = np.where(has, val, out)
+            fixed |= has
+            stuck: BoolArray = ~np.any(has, axis=1) & ~np.all(fixed, axis=1)
+            if stuck.any():
+                j0 = np.argmax(~fixed, axis=1)
+                fixed[np.flatnonzero(stuck), j0[stuck]] = True
+        return out
+
+    def _decode_arrays(self, acts: FloatArray, beta: FloatArray) -> tuple[FloatArray, FloatArray]:
+        n = self.n_legs
+        phi = np.zeros((acts.shape[0], n))
+        phi[:, 1:] = _wrap_array((acts[:, : n - 1] + 1.0) * 0.5)
+        if self.snap_tol > 0.0:
+            phi = self._snap_arrays(phi, beta)
+        return self._gamma_batch(acts[:, n - 1 :], beta), phi
+
+    def encode(self, gait: GaitFormula) -> NDArray[np.float32]:
+        self._check_encodable(gait)
+        phases = [2.0 * p - 1.0 for p in gait.phi[1:]]
+        return np.array(phases + self._placement_action(gait), dtype=np.float32)
+
+
+ENCODINGS: dict[str, type[Encoding]] = {"ordered": OrderedEncoding, "raw": RawEncoding}
+"""Encodings by name."""
+
+
+def make_encoding(
+    name: str,
+    n_legs: int,
+    geometry: LegGeometry | None = None,
+    *,
+    snap_tol: float = DEFAULT_SNAP_TOL,
+) -> Encoding:
+    """The encoding called ``name`` ("ordered" or "raw") for ``n_legs`` legs.
+
+    Args:
+        name: encoding name, a key of ``ENCODINGS``.
+        n_legs: number of legs (even, >= 4).
+        geometry: foot workspaces; default ``LegGeometry.default(n_legs)``.
+        snap_tol: raw encoding only: snap tolerance in cycles (see the module).
+    """
+    if name not in ENCODINGS:
+        raise ValueError(f"unknown encoding {name!r}; choose one of {', '.join(ENCODINGS)}")
+    check_n_legs(n_legs)
+    geo = LegGeometry.default(n_legs) if geometry is None else geometry
+    if name == "raw":
+        return RawEncoding(n_legs, geo, snap_tol)
+    return OrderedEncoding(n_legs, geo)
+
+
+def check_n_legs(n_legs: Any) -> int:
+    """``n_legs`` if it is an even int >= 4, else ``ValueError``."""
+    if isinstance(n_legs, bool) or not isinstance(n_legs, int | np.integer):
+        raise ValueError(f"n_legs must be an int, got {n_legs!r}")
+    if n_legs < 4 or n_legs % 2:
+        raise ValueError(f"n_legs = {n_legs} must be an even number >= 4 (legs come in pairs)")
+    return int(n_legs)
+
+
+def sequence_legs_batch(phi: FloatArray) -> NDArray[np.intp]:
+    """``(B, n)`` leg numbers in touchdown order (ties by leg number), like
+    ``GaitFormula.sequence_legs``."""
+    out: NDArray[np.intp] = np.argsort(phi, axis=1, kind="stable") + 1
+    return out

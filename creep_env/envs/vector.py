@@ -1,0 +1,192 @@
+"""Native vector form of ``creep_env/CreepingGait-v0``: N gait designs per step, no loop
+over environments (batched decoder + ``creep_env.batch.batch_min_longitudinal_margin``).
+
+``gym.make_vec("creep_env/CreepingGait-v0", num_envs=N,
+vectorization_mode="vector_entry_point", **env_kwargs)`` builds it; it takes the single
+environment's keywords (``full_info`` has another meaning here, see below).
+
+Autoreset (``metadata["autoreset_mode"] == AutoresetMode.SAME_STEP``): every step ends
+every sub-environment's episode (``terminated`` all True, ``truncated`` all False) and
+starts the next one at once, so the observation returned by ``step`` is the *next*
+episode's context; the finished episode's observation is ``info["final_obs"]``
+(``(N, 1)`` float32) and its results are in ``info["final_info"]``. ``reset`` is needed
+once, before the first step.
+
+Info of ``step`` (dict of arrays, cheap):
+
+* ``beta`` ``(N,)``: the new episodes' duty factors (``reset`` returns the same key);
+* ``final_obs`` ``(N, 1)`` and ``final_info`` with ``beta``, ``margin_longitudinal``
+  (strides, ``-inf`` where the pattern does not straddle the axis), ``margin_static``
+  (only for ``reward="static"``), ``floored`` (bool), ``sequence_legs`` ``(N, n)`` int
+  (touchdown order), ``optimum`` and ``regret`` (``nan`` where unknown: the closed form
+  is used for the paper's quadruped, the oracle only with ``full_info``); each key comes
+  with its ``_key`` mask (all True), as Gymnasium's vector infos do;
+* with ``full_info=True`` also ``final_info["infos"]``: the list of the single
+  environment's per-episode info dicts (slow: one Python evaluation per env).
+
+Randomness: one generator (``self.np_random``, seeded by ``reset(seed=...)``) draws all
+N contexts at once, so the contexts are not those of N single environments seeded
+``seed + i``; the rewards of the same ``(beta, action)`` pairs are the same as the single
+environment's (to 1e-12, the batched evaluator's agreement).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from numpy.typing import NDArray
+
+from creep_env.batch import batch_min_longitudinal_margin
+from creep_env.envs.creeping_gait import DEFAULT_BETA, DEFAULT_MARGIN_FLOOR, GaitTask, RewardKind
+from creep_env.envs.encodings import DEFAULT_SNAP_TOL, sequence_legs_batch
+from creep_env.gait import GaitFormula
+from creep_env.geometry import LegGeometry
+from creep_env.margins import min_static_margin
+
+__all__ = ["CreepingGaitVectorEnv"]
+
+FloatArray = NDArray[np.float64]
+
+
+class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
+    """``num_envs`` copies of ``CreepingGaitEnv`` evaluated as one batch (see the module).
+
+    Args:
+        num_envs: number of sub-environments N >= 1.
+        full_info: add the per-env info dicts of the single environment (slow).
+        **others: the keywords of ``CreepingGaitEnv`` (no ``render_mode``).
+    """
+
+    metadata: dict[str, Any] = {  # noqa: RUF012
+        "autoreset_mode": AutoresetMode.SAME_STEP,
+        "render_modes": [],
+    }
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        beta: float = DEFAULT_BETA,
+        beta_range: tuple[float, float] | None = None,
+        n_legs: int = 4,
+        encoding: str = "ordered",
+        geometry: LegGeometry | None = None,
+        reward: RewardKind = "longitudinal",
+        margin_floor: float = DEFAULT_MARGIN_FLOOR,
+        stride_length: float | None = None,
+        snap_tol: float = DEFAULT_SNAP_TOL,
+        full_info: bool = False,
+        render_mode: str | None = None,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
+        if render_mode is not None:
+            raise ValueError("the vector environment does not render; use the single env")
+        self.task = GaitTask(
+            beta=beta,
+            beta_range=beta_range,
+            n_legs=n_legs,
+            encoding=encoding,
+            geometry=geometry,
+            reward=reward,
+            margin_floor=margin_floor,
+            stride_length=stride_length,
+            snap_tol=snap_tol,
+            full_info=full_info,
+        )
+        self.full_info = full_info
+        self.num_envs = num_envs
+        self.render_mode = None
+        self.encoding = self.task.encoding
+        self.single_action_space = self.encoding.action_space
+        self.single_observation_space = self.task.observation_space()
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self._beta: FloatArray | None = None
+
+    def _contexts(self, options: dict[str, Any] | None) -> FloatArray:
+        if options and "beta" in options:
+            raw = np.broadcast_to(np.asarray(options["beta"], dtype=np.float64), (self.num_envs,))
+            return np.array([self.task.check_beta(float(b)) for b in raw])
+        return self.task.sample_betas(self.np_random, self.num_envs)
+
+    def reset(
+        self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Start N episodes; ``options={"beta": b}`` (scalar or ``(N,)``) sets the contexts."""
+        if isinstance(seed, list):
+            seed = seed[0] if seed else None
+        super().reset(seed=seed)
+        self._beta = self._contexts(options)
+        return self._beta.astype(np.float32)[:, None], {"beta": self._beta.copy()}
+
+    def step(
+        self, actions: NDArray[np.float32]
+    ) -> tuple[
+        NDArray[np.float32],
+        NDArray[np.float64],
+        NDArray[np.bool_],
+        NDArray[np.bool_],
+        dict[str, Any],
+    ]:
+        """Evaluate N gaits, end the N episodes and start the next N (same-step autoreset)."""
+        beta = self._beta
+        if beta is None:
+            raise RuntimeError("call reset() before step()")
+        task = self.task
+        b, g, d, p = self.encoding.decode_batch(actions, beta)
+        m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)
+        final: dict[str, Any] = {"beta": beta, "margin_longitudinal": m_long}
+        gaits: list[GaitFormula] | None = None
+        if task.reward_kind == "static" or self.full_info:
+            gaits = [GaitFormula(b[k, 0], g[k], d[k], p[k]) for k in range(self.num_envs)]
+        if task.reward_kind == "static":
+            assert gaits is not None
+            margin = np.array([min_static_margin(gait) for gait in gaits])
+            final["margin_static"] = margin
+        else:
+            margin = m_long
+        floored = ~(margin >= task.margin_floor)
+        reward = np.maximum(margin, task.margin_floor)
+        if task.scale != 1.0:
+            reward *= task.scale
+        final["floored"] = floored
+        final["sequence_legs"] = sequence_legs_batch(p)
+        optimum = self._optima(beta)
+        final["optimum"] = optimum
+        if task.reward_kind == "longitudinal":
+            final["regret"] = optimum * task.scale - reward
+        if gaits is not None and self.full_info:
+            final["infos"] = [task.evaluate_gait(gait)[1] for gait in gaits]
+        n = self.num_envs
+        for key in list(final):
+            final[f"_{key}"] = np.ones(n, dtype=np.bool_)
+        old_obs = beta.astype(np.float32)[:, None]
+        self._beta = self._contexts(None)
+        info: dict[str, Any] = {
+            "beta": self._beta.copy(),
+            "final_obs": old_obs,
+            "_final_obs": np.ones(n, dtype=np.bool_),
+            "final_info": final,
+            "_final_info": np.ones(n, dtype=np.bool_),
+        }
+        return (
+            self._beta.astype(np.float32)[:, None],
+            reward,
+            np.ones(n, dtype=np.bool_),
+            np.zeros(n, dtype=np.bool_),
+            info,
+        )
+
+    def _optima(self, beta: FloatArray) -> FloatArray:
+        task = self.task
+        if task.closed_form:
+            ok = (beta >= task.creeping_threshold) & (beta < 1.0)
+            return np.where(ok, beta - 0.75, np.nan)
+        if not self.full_info:
+            return np.full(beta.shape, np.nan)
+        out = [task.optimum(float(x)) for x in beta]
+        return np.array([np.nan if v is None else v for v in out])

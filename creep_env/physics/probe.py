@@ -1,0 +1,173 @@
+"""Definition 3 as an experiment: is the machine statically stable at time t?
+
+Def. 3: the machine "is statically stable at time t if all legs in contact with
+the support plane at the given time remain in contact with that plane when all
+legs of the machine are fixed at their locations at time t and the translational
+and rotational velocities of the resulting rigid body are simultaneously reduced
+to zero."
+
+``probe`` does exactly that in MuJoCo: it poses the machine as the kinematic gait
+formula has it at time ``t`` (supporting feet on the floor at Eq. 2-3's positions,
+swing feet lifted), holds every leg with its servos, starts from rest and lets
+gravity act for ``hold_s`` seconds. The verdict comes from the physics only:
+
+* every supporting foot is still in contact with the floor at the end;
+* no lifted foot and not the body has touched the floor;
+* the body never tilted by more than ``tilt_limit_rad``.
+
+The margins reported are measured, not computed from the formula: the support
+pattern is the hull of MuJoCo's foot-floor contact points and the centre of
+gravity is the machine's centre of mass (``subtree_com``), both in metres and
+converted to strides. Theorem 1 predicts the verdict from the sign of the
+kinematic static margin (Def. 4); ``tests/test_physics_probe.py`` checks it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from creep_env.gait import GaitError, GaitFormula
+from creep_env.margins import longitudinal_margin, static_margin
+from creep_env.physics.model import Machine, MachineSpec
+from creep_env.physics.trajectory import foot_targets
+
+__all__ = ["HOLD_S", "TILT_LIMIT_RAD", "ProbeResult", "probe", "probe_pose"]
+
+HOLD_S = 0.5
+"""How long (seconds) gravity acts on the held machine before the verdict."""
+
+TILT_LIMIT_RAD = 0.05
+"""Largest body tilt (radians, about 2.9 degrees) of a machine that stands.
+
+A standing machine tilts by well under 1e-3 rad (the servos' and the floor's
+compliance); a tipping one falls onto its lifted foot, some 0.1 rad or more."""
+
+_CHECK_EVERY = 5  # time steps between checks of tilt and stray contacts
+
+
+@dataclass(frozen=True, slots=True)
+class ProbeResult:
+    """Outcome of one Definition 3 experiment (margins in strides, angles in radians)."""
+
+    t: float
+    stable: bool
+    stance_legs: tuple[int, ...]
+    """Legs on the ground at ``t`` according to the gait formula (posed on the floor)."""
+    contact_legs: tuple[int, ...]
+    """Legs whose feet touch the floor at the end of the hold, from MuJoCo's contacts."""
+    lost_legs: tuple[int, ...]
+    """Supporting legs that lost contact with the floor."""
+    stray_contact: bool
+    """A lifted foot or the body touched the floor during the hold."""
+    tilt_rad: float
+    """Body tilt at the end of the hold."""
+    max_tilt_rad: float
+    margin_longitudinal: float
+    """Longitudinal margin (Def. 10) measured from contacts and centre of mass at the end."""
+    margin_static: float
+    """Static margin (Def. 4) measured from contacts and centre of mass at the end."""
+    kinematic_longitudinal: float
+    """Longitudinal margin of the gait formula's support pattern at ``t``."""
+    kinematic_static: float
+    """Static margin of the gait formula's support pattern at ``t`` (Theorem 1's sign)."""
+    hold_s: float
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready dict; infinite margins become the strings "inf" / "-inf"."""
+
+        def num(x: float) -> float | str:
+            return ("inf" if x > 0 else "-inf") if math.isinf(x) else x
+
+        return {
+            "t": self.t,
+            "stable": self.stable,
+            "stance_legs": list(self.stance_legs),
+            "contact_legs": list(self.contact_legs),
+            "lost_legs": list(self.lost_legs),
+            "stray_contact": self.stray_contact,
+            "tilt_rad": self.tilt_rad,
+            "max_tilt_rad": self.max_tilt_rad,
+            "margin_longitudinal": num(self.margin_longitudinal),
+            "margin_static": num(self.margin_static),
+            "kinematic_longitudinal": num(self.kinematic_longitudinal),
+            "kinematic_static": num(self.kinematic_static),
+            "hold_s": self.hold_s,
+        }
+
+
+def probe_pose(gait: GaitFormula, t: float, spec: MachineSpec) -> np.ndarray:
+    """Foot positions of the probe at time ``t`` (``(n, 3)``, metres, see ``Machine``):
+    supporting feet on the floor (Eq. 2-3), the others at their swing position and
+    lifted by ``spec.lift_height_m``."""
+    feet = foot_targets(gait, t, spec.stride_m, spec.lift_height_m)
+    for i in range(gait.n_legs):
+        feet[i, 2] = 0.0 if gait.in_stance(i + 1, t) else spec.lift_height_m
+    return feet
+
+
+def probe(
+    gait: GaitFormula,
+    t: float,
+    spec: MachineSpec | None = None,
+    *,
+    machine: Machine | None = None,
+    hold_s: float = HOLD_S,
+    tilt_limit_rad: float = TILT_LIMIT_RAD,
+) -> ProbeResult:
+    """Run the Definition 3 experiment for ``gait`` at time ``t`` (cycles).
+
+    Pass ``machine`` to reuse a built model (much faster for many probes); its spec
+    is then used. The machine must have as many legs as the gait.
+    """
+    if machine is None:
+        machine = Machine(spec if spec is not None else MachineSpec.for_legs(gait.n_legs))
+    spec = machine.spec
+    if machine.n_legs != gait.n_legs:
+        raise GaitError(f"the machine has {machine.n_legs} legs, the gait {gait.n_legs}")
+    if not math.isfinite(t):
+        raise GaitError(f"t = {t} is not finite")
+    if not hold_s > 0.0:
+        raise GaitError(f"hold_s = {hold_s} must be > 0")
+    t = t % 1.0
+    stance = gait.support(t)
+    kin_points = list(gait.foot_positions(t).values())
+    machine.pose(probe_pose(gait, t, spec))
+
+    n_steps = max(1, round(hold_s / spec.timestep_s))
+    swing = set(range(1, gait.n_legs + 1)) - set(stance)
+    max_tilt = 0.0
+    stray = False
+    done = 0
+    while done < n_steps:
+        k = min(_CHECK_EVERY, n_steps - done)
+        machine.step(k)
+        done += k
+        max_tilt = max(max_tilt, machine.tilt())
+        if not stray:
+            touching = set(machine.contact_points())
+            stray = bool(touching & swing) or machine.body_touches_floor()
+        if max_tilt > tilt_limit_rad and stray:
+            break  # fallen: nothing left to learn
+    contacts = tuple(machine.contact_points())
+    lost = tuple(leg for leg in stance if leg not in contacts)
+    lon, sta = machine.measured_margins()
+    tilt = machine.tilt()
+    stable = not lost and not stray and max_tilt <= tilt_limit_rad
+    return ProbeResult(
+        t=t,
+        stable=stable,
+        stance_legs=stance,
+        contact_legs=contacts,
+        lost_legs=lost,
+        stray_contact=stray,
+        tilt_rad=tilt,
+        max_tilt_rad=max_tilt,
+        margin_longitudinal=lon,
+        margin_static=sta,
+        kinematic_longitudinal=longitudinal_margin(kin_points),
+        kinematic_static=static_margin(kin_points),
+        hold_s=done * spec.timestep_s,
+    )

@@ -1,0 +1,143 @@
+"""Config loading and validation (agents.config): no torch needed, only PyYAML."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+yaml = pytest.importorskip("yaml")
+
+from agents.config import (  # noqa: E402
+    ConfigError,
+    ExperimentConfig,
+    config_to_dict,
+    dump_config,
+    load_config,
+    parse_override,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+def test_defaults_load_from_an_empty_file(tmp_path: Path) -> None:
+    cfg = load_config(write(tmp_path, ""))
+    assert cfg == ExperimentConfig()
+    assert cfg.eval_betas() == [0.9]
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("learning_rate: 0.1\n", "learning_rate"),
+        ("ppo:\n  learnin_rate: 0.1\n", "ppo.learnin_rate"),
+        ("env:\n  bogus: 1\n", "env.bogus"),
+    ],
+)
+def test_unknown_key_names_key_and_file(tmp_path: Path, text: str, key: str) -> None:
+    p = write(tmp_path, text)
+    with pytest.raises(ConfigError) as err:
+        load_config(p)
+    msg = str(err.value)
+    assert f"'{key}'" in msg and str(p) in msg and "unknown key" in msg
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("total_steps: lots\n", "total_steps"),
+        ("total_steps: 1.5\n", "total_steps"),
+        ("ppo:\n  normalize_advantage: 1\n", "ppo.normalize_advantage"),
+        ("ppo:\n  net_arch: 64\n", "ppo.net_arch"),
+        ("ppo:\n  net_arch: [64, x]\n", "ppo.net_arch[1]"),
+        ("env:\n  encoding: polar\n", "env.encoding"),
+        ("env:\n  beta_range: [0.8]\n", "env.beta_range"),
+        ("name: [a]\n", "name"),
+    ],
+)
+def test_wrong_type_names_key_and_file(tmp_path: Path, text: str, key: str) -> None:
+    p = write(tmp_path, text)
+    with pytest.raises(ConfigError) as err:
+        load_config(p)
+    assert f"key '{key}'" in str(err.value) and str(p) in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("total_steps: 0\n", "total_steps"),
+        ("env:\n  beta: 0.7\n", "env.beta"),
+        ("env:\n  beta: 1.0\n", "env.beta"),
+        ("env:\n  beta_range: [0.7, 0.9]\n", "env.beta_range"),
+        ("ppo:\n  learning_rate: -1e-3\n", "ppo.learning_rate"),
+        ("ppo:\n  gamma: 1.5\n", "ppo.gamma"),
+        ("eval:\n  success_fraction: 0\n", "eval.success_fraction"),
+    ],
+)
+def test_out_of_range_names_key_and_file(tmp_path: Path, text: str, key: str) -> None:
+    p = write(tmp_path, text)
+    with pytest.raises(ConfigError) as err:
+        load_config(p)
+    assert f"key '{key}'" in str(err.value) and "out of range" in str(err.value)
+    assert str(p) in str(err.value)
+
+
+def test_yaml_exponents_and_underscores_are_numbers(tmp_path: Path) -> None:
+    # PyYAML reads 1e6 and 3e-4 as strings; the config accepts them on purpose.
+    cfg = load_config(
+        write(tmp_path, "total_steps: 1e6\nppo:\n  learning_rate: 3e-4\n  n_envs: 1_024\n")
+    )
+    assert cfg.total_steps == 1_000_000 and isinstance(cfg.total_steps, int)
+    assert cfg.ppo.learning_rate == pytest.approx(3e-4)
+    assert cfg.ppo.n_envs == 1024
+    with pytest.raises(ConfigError, match="total_steps"):
+        load_config(write(tmp_path, "total_steps: 1.5e3x\n", "b.yaml"))
+
+
+def test_consistency_checks(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match=r"ppo\.batch_size.*does not divide"):
+        load_config(write(tmp_path, "ppo:\n  n_envs: 10\n  n_steps: 1\n  batch_size: 4\n"))
+    with pytest.raises(ConfigError, match="exactly one of env.beta and env.beta_range"):
+        load_config(write(tmp_path, "env:\n  beta: null\n", "c.yaml"))
+    with pytest.raises(ConfigError, match="lo must be < hi"):
+        load_config(write(tmp_path, "env:\n  beta_range: [0.9, 0.8]\n", "d.yaml"))
+    with pytest.raises(ConfigError, match="needs a fixed env.beta"):
+        load_config(write(tmp_path, "algo: cma\nenv:\n  beta_range: [0.8, 0.9]\n", "e.yaml"))
+
+
+def test_contextual_grid_and_overrides(tmp_path: Path) -> None:
+    p = write(tmp_path, "env:\n  beta_range: [0.76, 0.98]\n")
+    cfg = load_config(p, ["seed=3", "eval.n_grid=12", "ppo.net_arch=[32, 32]"])
+    assert cfg.env.beta is None and cfg.contextual
+    grid = cfg.eval_betas()
+    assert len(grid) == 12 and grid[0] == 0.76 and grid[-1] == 0.98
+    assert cfg.seed == 3 and cfg.ppo.net_arch == [32, 32]
+    assert cfg.env_kwargs()["beta_range"] == (0.76, 0.98)
+    with pytest.raises(ConfigError, match=r"--set.*ppo\.oops"):
+        load_config(p, {"ppo.oops": 1})
+    with pytest.raises(ConfigError, match="KEY=VALUE"):
+        parse_override("seed")
+
+
+def test_resolved_config_round_trips(tmp_path: Path) -> None:
+    cfg = load_config(write(tmp_path, "env:\n  beta_range: [0.8, 0.9]\nseed: 7\n"))
+    out = tmp_path / "resolved.yaml"
+    dump_config(cfg, out)
+    again = load_config(out)
+    assert config_to_dict(again) == config_to_dict(cfg)
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_config_loads(path: Path) -> None:
+    if path.name.startswith("sweep"):
+        from agents.sweep import expand, load_sweep
+
+        assert expand(load_sweep(path))
+    else:
+        load_config(path)

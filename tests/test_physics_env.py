@@ -1,0 +1,110 @@
+"""``creep_env/CreepingGaitMujoco-v0``: spaces, reward from physics, check_env."""
+
+from __future__ import annotations
+
+import importlib.util
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+if importlib.util.find_spec("mujoco") is None:
+    pytest.skip("the MuJoCo tests need the [physics] extra (mujoco)", allow_module_level=True)
+
+from gymnasium.utils.env_checker import check_env
+
+import creep_env.envs
+from creep_env.envs.encodings import make_encoding
+from creep_env.geometry import LegGeometry
+from creep_env.physics.env import CreepingGaitMujocoEnv
+from creep_env.physics.walk import walk
+
+pytestmark = pytest.mark.physics
+
+ENV_ID = creep_env.envs.MUJOCO_ENV_ID
+# ordered encoding: keys (leg 2, 3, 4), gap weights, placements
+CRAWL_EQ78 = np.array([0, 1, -1, 0, -1, 0, -1, -1, -1, 1, 1], dtype=np.float32)
+SEQ_1324 = np.array([0, -1, 1, -1, -1, -1, -1, 0, 0, 0, 0], dtype=np.float32)
+
+
+def test_passes_gymnasium_check_env() -> None:
+    creep_env.envs.register_envs()
+    env = gym.make(ENV_ID, cycles=0.5)
+    try:
+        check_env(env.unwrapped)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("encoding", ["ordered", "raw"])
+def test_action_space_is_the_kinematic_envs(encoding: str) -> None:
+    env = CreepingGaitMujocoEnv(encoding=encoding)
+    kinematic = gym.make("creep_env/CreepingGait-v0", encoding=encoding)
+    expected = make_encoding(encoding, 4, LegGeometry.default(4)).action_space
+    assert env.action_space == expected == kinematic.action_space
+    assert env.observation_space == kinematic.observation_space
+    kinematic.close()
+    env.close()
+
+
+def test_crawl_scores_its_measured_margin() -> None:
+    env = CreepingGaitMujocoEnv(cycles=1.0)
+    env.reset(seed=0)
+    _, reward, terminated, truncated, info = env.step(CRAWL_EQ78)
+    assert terminated and not truncated
+    assert info["sequence"] == "1423" and not info["tipped"]
+    assert info["gait"]["gamma"] == pytest.approx([0.9, 0.9, 0.0, 0.0])
+    assert info["kinematic_margin_longitudinal"] == pytest.approx(0.15)
+    # the reward is the physics rollout's, not the formula's
+    assert env.last_walk is not None
+    assert reward == env.last_walk.min_margin_longitudinal == info["margin_longitudinal"]
+    assert 0.15 <= float(reward) < 0.16
+    env.close()
+
+
+def test_tipping_gait_scores_negative_with_the_flag() -> None:
+    env = CreepingGaitMujocoEnv(cycles=1.0)
+    env.reset(seed=0)
+    _, reward, _, _, info = env.step(SEQ_1324)
+    assert info["sequence"] == "1324"
+    assert info["tipped"] is True
+    assert float(reward) < 0.0
+    assert info["kinematic_margin_longitudinal"] < 0.0
+    env.close()
+
+
+def test_reward_matches_a_direct_rollout_of_the_decoded_gait() -> None:
+    env = CreepingGaitMujocoEnv(cycles=0.5, reward="static")
+    env.reset(options={"beta": 0.85})
+    action = np.linspace(-0.8, 0.8, 11).astype(np.float32)
+    _, reward, _, _, info = env.step(action)
+    gait = env.encoding.decode(action, 0.85)
+    direct = walk(gait, 0.5)
+    expected = max(direct.min_margin_static, -1.0)
+    if direct.tipped and not expected < 0.0:
+        expected = -1.0
+    assert float(reward) == pytest.approx(expected)
+    assert info["tipped"] == direct.tipped
+    env.close()
+
+
+def test_docstring_tables_match_the_spaces() -> None:
+    doc = CreepingGaitMujocoEnv.__doc__ or ""
+    sections = ["Description", "Action Space", "Observation Space", "Rewards", "Starting State"]
+    sections += ["Episode End", "Info", "Arguments", "Version History"]
+    positions = [doc.index(f"## {name}") for name in sections]
+    assert positions == sorted(positions)
+    env = CreepingGaitMujocoEnv()
+    assert env.observation_space.shape == (1,)
+    assert "| 0     | duty factor beta     | 0   | 1   |" in doc
+    assert (
+        float(env.observation_space.low[0]) == 0.0 and float(env.observation_space.high[0]) == 1.0
+    )
+    env.close()
+
+
+def test_bad_arguments_raise() -> None:
+    with pytest.raises(ValueError, match="cycles"):
+        CreepingGaitMujocoEnv(cycles=0)
+    with pytest.raises(ValueError, match="render_mode"):
+        CreepingGaitMujocoEnv(render_mode="human")
