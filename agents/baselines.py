@@ -197,7 +197,7 @@ def run_baseline(
         first = (0, row["wall_time"]) if row["success"] else None
         return final_evaluation(
             cfg, run, OracleSource(), env_steps=0, wall_time=time.perf_counter() - t0,
-            first_success=first,
+            first_success=first, figure=cfg.eval.figure,
         )  # fmt: skip
     search = _Search(cfg, run, quiet)
     if cfg.algo == "random":
@@ -216,7 +216,7 @@ def run_baseline(
     return final_evaluation(
         cfg, run, ActionSource(search.best_action), env_steps=search.steps, wall_time=wall,
         first_success=search.first_success,
-        extra={"best_reward": search.best_reward},
+        extra={"best_reward": search.best_reward}, figure=cfg.eval.figure,
     )  # fmt: skip
 
 

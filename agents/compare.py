@@ -38,17 +38,53 @@ class RunRecord:
     config: dict[str, Any]
     evaluation: dict[str, Any]
     curve: list[dict[str, str]]
+    variant: str = ""
+    """The settings that tell this run's configuration from others of the same name."""
 
     @property
-    def group_key(self) -> tuple[str, str, str, str]:
-        """(name, algo, encoding, beta label)."""
+    def group_key(self) -> GroupKey:
+        """(name, variant, algo, encoding, beta label)."""
         env = self.config["env"]
         if env.get("beta_range") is not None:
             lo, hi = env["beta_range"]
             beta = f"[{lo:g}, {hi:g}]"
         else:
             beta = f"{env['beta']:g}"
-        return (self.config["name"], self.config["algo"], env["encoding"], beta)
+        return (self.config["name"], self.variant, self.config["algo"], env["encoding"], beta)
+
+
+GroupKey = tuple[str, str, str, str, str]
+
+_NOT_A_VARIANT = ("seed", "env.beta", "env.beta_range", "torch_threads", "log.", "eval.")
+"""Config keys that do not define a configuration (seeds, the duty factor column, logging)."""
+
+
+def _flat(d: dict[str, Any], prefix: str = "") -> dict[str, str]:
+    out: dict[str, str] = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict) and v:
+            out.update(_flat(v, key + "."))
+        else:
+            out[key] = json.dumps(v)
+    return out
+
+
+def assign_variants(runs: Sequence[RunRecord]) -> None:
+    """Label runs of one config name by the keys whose values differ between them
+    (``learning_rate=0.001``), so a hyperparameter grid gives one row per value."""
+    by_name: dict[str, list[RunRecord]] = defaultdict(list)
+    for r in runs:
+        by_name[r.config["name"]].append(r)
+    for rs in by_name.values():
+        flats = [
+            {k: v for k, v in _flat(r.config).items() if not k.startswith(_NOT_A_VARIANT)}
+            for r in rs
+        ]
+        keys = sorted({k for f in flats for k in f})
+        varying = [k for k in keys if len({f.get(k) for f in flats}) > 1]
+        for r, f in zip(rs, flats, strict=True):
+            r.variant = ",".join(f"{k.rsplit('.', 1)[-1]}={f.get(k)}" for k in varying)
 
 
 @dataclass
@@ -56,6 +92,7 @@ class GroupSummary:
     """Statistics of one configuration over its seeds."""
 
     name: str
+    variant: str
     algo: str
     encoding: str
     beta: str
@@ -81,6 +118,7 @@ class GroupSummary:
         """JSON-ready dict."""
         return {
             "name": self.name,
+            "variant": self.variant,
             "algo": self.algo,
             "encoding": self.encoding,
             "beta": self.beta,
@@ -127,11 +165,12 @@ def _pct(values: Sequence[float], q: float) -> float:
 
 def summarise(runs: Sequence[RunRecord]) -> list[GroupSummary]:
     """One summary per configuration, in a stable order."""
-    groups: dict[tuple[str, str, str, str], list[RunRecord]] = defaultdict(list)
+    assign_variants(runs)
+    groups: dict[GroupKey, list[RunRecord]] = defaultdict(list)
     for r in runs:
         groups[r.group_key].append(r)
     out: list[GroupSummary] = []
-    for key in sorted(groups, key=lambda k: (k[0], k[1], k[2], k[3])):
+    for key in sorted(groups):
         rs = sorted(groups[key], key=lambda r: int(r.config["seed"]))
         ratios = [float(r.evaluation["ratio_min"]) for r in rs]
         ok = [bool(r.evaluation["success"]) for r in rs]
@@ -192,8 +231,9 @@ def markdown_table(summaries: Sequence[GroupSummary]) -> str:
     for s in summaries:
         failed = ", ".join(f"{k} ×{v}" for k, v in s.failed_sequences.items()) or "-"
         reached = f" ({len(s.steps_to_success)}/{s.n})" if s.steps_to_success else ""
+        name = f"{s.name} ({s.variant})" if s.variant else s.name
         rows.append(
-            f"| {s.name} | {s.algo} | {s.encoding} | {s.beta} | {s.n_success}/{s.n} "
+            f"| {name} | {s.algo} | {s.encoding} | {s.beta} | {s.n_success}/{s.n} "
             f"| {s.ratio_mean:.4f} ± {s.ratio_std:.4f} ({s.ratio_min:.4f}) "
             f"| {_median_range(s.steps_to_success, ',.0f')}{reached} "
             f"| {_median_range(s.wall_to_success, '.1f')} "
@@ -202,10 +242,9 @@ def markdown_table(summaries: Sequence[GroupSummary]) -> str:
     return head + "\n".join(rows) + "\n"
 
 
-def _label(s: GroupSummary | tuple[str, str, str, str]) -> str:
-    if isinstance(s, GroupSummary):
-        return f"{s.name} ({s.encoding})"
-    return f"{s[0]} ({s[2]})"
+def _label(key: GroupKey) -> str:
+    name, variant, _algo, encoding, _ = key
+    return f"{name}{' ' + variant if variant else ''} ({encoding})"
 
 
 def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
@@ -264,12 +303,12 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    panels = sorted({r.group_key[3] for r in runs})
+    panels = sorted({r.group_key[4] for r in runs})
     ncol = min(len(panels), 3)
     nrow = math.ceil(len(panels) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 3.4 * nrow), squeeze=False)
     for ax, beta in zip(axes.flat, panels, strict=False):
-        keys = sorted({r.group_key for r in runs if r.group_key[3] == beta})
+        keys = sorted({r.group_key for r in runs if r.group_key[4] == beta})
         for key in keys:
             curves = [
                 (
@@ -277,7 +316,7 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
                     np.array([float(row["ratio_min"]) for row in r.curve]),
                 )
                 for r in runs
-                if r.group_key == key and r.curve
+                if r.group_key == key and r.curve and int(r.evaluation["env_steps"]) > 0
             ]
             if not curves:
                 continue
@@ -318,7 +357,7 @@ def compare_runs(
             "its evaluation.json exists)"
         )
     runs = [load_run(d) for d in dirs]
-    summaries = summarise(runs)
+    summaries = summarise(runs)  # also labels the variants the figures use
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     md = "# Comparison\n\n" + markdown_table(summaries)

@@ -133,7 +133,7 @@ class LogConfig:
     """What a run writes while it learns."""
 
     eval_every: int = _f(4096, "Env steps between learning-curve evaluations.", ge=1)
-    checkpoint_every: int = _f(32768, "Env steps between checkpoints (0: only at the end).", ge=0)
+    checkpoint_every: int = _f(32768, "Env steps between checkpoints (0: none; model.zip is saved at the end).", ge=0)
     tensorboard: bool = _f(True, "Write TensorBoard logs under tb/.")
 
 
@@ -151,6 +151,7 @@ class EvalConfig:
     success_fraction: float = _f(
         0.99, "Success: sequence 1423 and margin >= this fraction of beta - 3/4.", gt=0, le=1
     )
+    figure: bool = _f(True, "Draw gait.png (the learned gait next to Eq. 78's).")
 
 
 @dataclass

@@ -78,8 +78,8 @@ class RunSpec:
         """Overrides including the seed."""
         return {**dict(self.overrides), "seed": self.seed}
 
-    def argv(self) -> list[str]:
-        """The ``creep`` command that runs this spec alone."""
+    def argv(self, run_dir: str | None = None) -> list[str]:
+        """The ``creep`` command that runs this spec alone (into ``run_dir`` if given)."""
         from agents.config import ExperimentConfig
 
         cfg: ExperimentConfig = load_config(self.config, self.override_dict())
@@ -87,7 +87,7 @@ class RunSpec:
         out = ["creep", cmd]
         if cmd == "baseline":
             out.append(cfg.algo)
-        out += ["--config", self.config, "--seed", str(self.seed), "--out", self.run_dir]
+        out += ["--config", self.config, "--seed", str(self.seed), "--out", run_dir or self.run_dir]
         for k, v in self.overrides:
             out += ["--set", f"{k}={_yaml_scalar(v)}"]
         return out
@@ -318,15 +318,25 @@ class LocalExecutor:
             pool.shutdown(wait=True, cancel_futures=True)
 
 
-def make_executor(backend: str, max_parallel: int | None) -> Executor:
-    """The executor of a backend name ('local'; 'serial' runs in this process)."""
+def make_executor(backend: str, max_parallel: int | None, address: str | None = None) -> Executor:
+    """The executor of a backend name: 'local' (process pool; one worker runs in this
+    process), 'serial' (this process) or 'ray' (``agents.sweep_ray``, optional)."""
+    if address is not None and backend != "ray":
+        raise SweepError("--address is for --backend ray")
     if backend == "local":
         if max_parallel == 1:
             return SerialExecutor()
         return LocalExecutor(max_parallel)
     if backend == "serial":
         return SerialExecutor()
-    raise SweepError(f"unknown backend {backend!r}: use 'local'")
+    if backend == "ray":
+        try:
+            from agents.sweep_ray import RayExecutor
+        except ModuleNotFoundError as exc:
+            raise SweepError(f"--backend ray is not available ({exc.name} is missing)") from None
+        executor: Executor = RayExecutor(address=address, max_parallel=max_parallel)
+        return executor
+    raise SweepError(f"unknown backend {backend!r}: use 'local' or 'ray'")
 
 
 def run_sweep(

@@ -308,4 +308,5 @@ def train(
         env_steps=int(model.num_timesteps),
         wall_time=wall,
         first_success=state["first_success"],
+        figure=cfg.eval.figure,
     )

@@ -50,6 +50,37 @@ def single_episode(number: int, repeat: int, **kwargs: Any) -> float:
     return best_time(episode, number, repeat)
 
 
+class _NullEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Same spaces as ours, no work: the cost of gym.make's wrappers and two arrays."""
+
+    observation_space = gym.spaces.Box(0.0, 1.0, (1,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (11,), np.float32)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        return np.array([0.9], np.float32), {"beta": 0.9}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        return np.array([0.9], np.float32), 0.0, True, False, {"beta": 0.9}
+
+
+def null_episode(number: int, repeat: int) -> float:
+    """Seconds per reset + step of ``_NullEnv`` through ``gym.make`` (the floor)."""
+    if "bench/Null-v0" not in gym.registry:
+        gym.register("bench/Null-v0", entry_point=_NullEnv, max_episode_steps=None)
+    env = gym.make("bench/Null-v0")
+    env.reset(seed=0)
+    action = env.action_space.sample()
+
+    def episode() -> None:
+        env.reset()
+        env.step(action)
+
+    return best_time(episode, number, repeat)
+
+
 def cartpole_step(number: int, repeat: int) -> float:
     """Seconds per ``CartPole-v1`` step through ``gym.make`` (resets when done)."""
     env = gym.make("CartPole-v1")
@@ -94,6 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     versions = f"creep_env {creep_env.__version__}, gymnasium {gym.__version__}"
     print(f"{versions}, numpy {np.__version__}, Python {platform.python_version()}")
     cart = cartpole_step(number, repeat)
+    null = null_episode(number, repeat)
     ours = {
         "default (full_info=True)": single_episode(number // 4, repeat),
         "full_info=False": single_episode(number, repeat, full_info=False),
@@ -102,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print("single environment through gym.make (goal: episode / CartPole step <= 1.0)")
     print(f"  CartPole-v1 step                      {cart * 1e6:8.1f} us")
+    print(f"  episode of an env doing nothing       {null * 1e6:8.1f} us   (floor: wrappers)")
     for name, t in ours.items():
         ratio = t / cart
         verdict = "PASS" if ratio <= 1.0 else "FAIL"

@@ -1,7 +1,7 @@
-"""Batched exact minimum longitudinal margin: many gaits at once, no Python loop per gait.
+"""Batched exact margins over the cycle: many gaits at once, no Python loop per gait.
 
-Two exact paths, chosen per row, both agreeing with
-``creep_env.margins.min_longitudinal_margin`` to rounding (1e-12):
+``batch_min_longitudinal_margin`` has two exact paths, chosen per row, both agreeing
+with ``creep_env.margins.min_longitudinal_margin`` to rounding (1e-12):
 
 * **Fast path** (the usual case): odd legs on the left (``delta > 0``), even legs on
   the right (``delta < 0``) and no two events of different legs within a guard band
@@ -14,9 +14,14 @@ Two exact paths, chosen per row, both agreeing with
   each event is ``(event - phi_j) mod 1`` from its touchdown, and a foot off the
   ground is pushed to a huge negative value instead of being masked.
 * **General path** (any sign pattern, feet on the axis, coincident or nearly
-  coincident events, as in the singular optimum of Eq. 38): the single path's
-  algorithm as array operations (phases between sorted events, support read at
-  each phase's midpoint, phase minimum ``min(b, -a) - g / 2``).
+  coincident events, as in the singular optimum of Eq. 38, and batches of fewer than
+  ``_FAST_MIN`` rows): the single path's algorithm as array operations (phases
+  between sorted events, support read at each phase's midpoint, phase minimum
+  ``min(b, -a) - g / 2``).
+
+``batch_min_static_margin`` uses the same 2n critical instants (the static margin is
+concave within a phase and monotone in the set of feet down) and hands rows with
+nearly coincident events to the single-gait path.
 
 The vector environment and the baselines use this module.
 """
@@ -28,15 +33,27 @@ from numpy.typing import ArrayLike, NDArray
 
 from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
 
-__all__ = ["as_gait_arrays", "batch_min_longitudinal_margin", "gait_arrays"]
+__all__ = [
+    "as_gait_arrays",
+    "batch_min_longitudinal_margin",
+    "batch_min_static_margin",
+    "gait_arrays",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
-_CHUNK = 4096
-"""Rows per chunk of the fast path: its ~40 working columns then stay in L2 cache."""
+_CHUNK = 8192
+"""Rows per chunk of the fast path: large enough to amortise ~300 ufunc calls per chunk,
+small enough for its ~70 working rows to stay in cache (measured best on 4 legs)."""
+
+_FAST_MIN = 48
+"""Smaller batches take the general path: the fast path's ~150 us per chunk of fixed
+call overhead only pays from about this many rows."""
 
 _GENERAL_CHUNK = 2048
+
+_STATIC_CHUNK = 256
 
 _BIG = 1e200
 """Slope of the penalty that pushes a lifted foot's position to -1e188 or lower."""
@@ -66,9 +83,9 @@ def gait_arrays(gaits: list[GaitFormula]) -> tuple[FloatArray, FloatArray, Float
     )
 
 
-def _first_bad(name: str, bad: BoolArray, values: FloatArray, what: str) -> GaitError:
+def _first_bad(name: str, bad: BoolArray, values: FloatArray, what: str, row0: int) -> GaitError:
     row, leg = (int(k) for k in np.argwhere(bad)[0])
-    return GaitError(f"{name}[{row}, {leg}] = {values[row, leg]} {what}")
+    return GaitError(f"{name}[{row0 + row}, {leg}] = {values[row, leg]} {what}")
 
 
 def _broadcast(
@@ -97,21 +114,40 @@ def _broadcast(
         except ValueError:
             raise GaitError(f"{name} has shape {a.shape}, expected {shape}") from None
     b, d, p = out
-    if validate and g.size:
-        # Comparisons are False for NaN, so the range checks also catch non-finite values;
-        # a sum is finite only if every term is (a false alarm on overflow is re-checked).
-        if not (b.min() > 0.0 and b.max() <= 1.0):
-            raise _first_bad("beta", ~((b > 0.0) & (b <= 1.0)), b, "is outside (0, 1]")
-        if not (p.min() >= 0.0 and p.max() < 1.0):
-            raise _first_bad("phi", ~((p >= 0.0) & (p < 1.0)), p, "is outside [0, 1)")
-        if p[:, 0].max() != 0.0:
-            bad0 = np.zeros(shape, dtype=bool)
-            bad0[:, 0] = p[:, 0] != 0.0
-            raise _first_bad("phi", bad0, p, "must be 0 (leg 1 touches down at t = 0)")
-        for name, a in (("gamma", g), ("delta", d)):
-            if not np.isfinite(a.sum()) and not np.isfinite(a).all():
-                raise _first_bad(name, ~np.isfinite(a), a, "is not finite")
+    if validate:
+        _validate(b, g, d, p)
     return b, g, d, p
+
+
+def _validate(b: FloatArray, g: FloatArray, d: FloatArray, p: FloatArray, row0: int = 0) -> None:
+    """Raise a GaitError naming the field and the first bad ``[row0 + row, leg]``."""
+    if not g.size:
+        return
+    # Comparisons are False for NaN, so the range checks also catch non-finite values;
+    # a sum is finite only if every term is (a false alarm on overflow is re-checked).
+    if not (b.min() > 0.0 and b.max() <= 1.0):
+        raise _first_bad("beta", ~((b > 0.0) & (b <= 1.0)), b, "is outside (0, 1]", row0)
+    if not (p.min() >= 0.0 and p.max() < 1.0):
+        raise _first_bad("phi", ~((p >= 0.0) & (p < 1.0)), p, "is outside [0, 1)", row0)
+    if p[:, 0].max() != 0.0:
+        bad0 = np.zeros(p.shape, dtype=bool)
+        bad0[:, 0] = p[:, 0] != 0.0
+        raise _first_bad("phi", bad0, p, "must be 0 (leg 1 touches down at t = 0)", row0)
+    for name, a in (("gamma", g), ("delta", d)):
+        if not np.isfinite(a.sum()) and not np.isfinite(a).all():
+            raise _first_bad(name, ~np.isfinite(a), a, "is not finite", row0)
+
+
+def _columns_ok(bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray) -> bool:
+    """The checks of ``_validate`` on one chunk in column layout (fast, no messages)."""
+    return bool(
+        bt.min() > 0.0
+        and bt.max() <= 1.0
+        and pt.min() >= 0.0
+        and pt.max() < 1.0
+        and pt[0].max() == 0.0
+        and np.isfinite(gt.sum() + dt.sum())
+    )
 
 
 def as_gait_arrays(
@@ -131,7 +167,18 @@ def as_gait_arrays(
 def _fast_chunk(
     bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
 ) -> tuple[FloatArray, BoolArray]:
-    """Margins of one chunk in column layout ``(n, c)``, and the rows where they are exact."""
+    """Margins of one chunk in column layout ``(n, c)``, and the rows where they are exact.
+
+    Rows outside the fast path (other sign patterns, huge values) may meet 0/0 or
+    inf - inf on the way; their values are discarded, so floating-point warnings are off.
+    """
+    with np.errstate(all="ignore"):
+        return _fast_chunk_values(bt, gt, dt, pt, tol)
+
+
+def _fast_chunk_values(
+    bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
+) -> tuple[FloatArray, BoolArray]:
     n, c = bt.shape
     guard = 4.0 * tol + 1e-12
     pairs = [(l_, r_) for l_ in range(0, n, 2) for r_ in range(1, n, 2)]
@@ -154,14 +201,13 @@ def _fast_chunk(
         ok &= np.all(own, axis=0)
 
     weights: list[tuple[FloatArray, FloatArray]] = []
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for l_, r_ in pairs:
-            wl = np.subtract(dt[r_], dt[l_])
-            np.divide(dt[r_], wl, out=wl)  # -delta_r / (delta_l - delta_r)
-            wr = np.subtract(1.0, wl)
-            if not (wl.min() >= _WEIGHT_MIN and wr.min() >= _WEIGHT_MIN):
-                ok &= np.minimum(wl, wr) >= _WEIGHT_MIN  # NaN (non-standard rows) -> False
-            weights.append((wl, wr))
+    for l_, r_ in pairs:
+        wl = np.subtract(dt[r_], dt[l_])
+        np.divide(dt[r_], wl, out=wl)  # -delta_r / (delta_l - delta_r)
+        wr = np.subtract(1.0, wl)
+        if not (wl.min() >= _WEIGHT_MIN and wr.min() >= _WEIGHT_MIN):
+            ok &= np.minimum(wl, wr) >= _WEIGHT_MIN  # NaN (non-standard rows) -> False
+        weights.append((wl, wr))
 
     gb = gt - bt  # x = gamma - u = (gamma - beta) + s with s = beta - u
     ngb = np.negative(gb)
@@ -245,7 +291,7 @@ def _fast_chunk(
                 masked(j, ns, -_BIG, ngb)
         reduce_pairs(i)
 
-    np.abs(chk, out=chk)
+    np.abs(chk[m:], out=chk[m:])  # the first m rows (phase differences) are >= 0
     ok &= chk.min(axis=0) > guard
     np.putmask(best, best < _INVALID, -np.inf)
     return best, ok
@@ -316,16 +362,30 @@ def _columns(a: FloatArray, s: int, e: int) -> FloatArray:
 
 
 def _min_longitudinal(
-    b: FloatArray, g: FloatArray, d: FloatArray, p: FloatArray, tol: float, fast: bool
+    b: FloatArray,
+    g: FloatArray,
+    d: FloatArray,
+    p: FloatArray,
+    tol: float,
+    fast: bool,
+    validate: bool = False,
 ) -> FloatArray:
-    """Margins of broadcast ``(B, n)`` rows; ``fast=False`` sends every row the general way."""
+    """Margins of broadcast ``(B, n)`` rows; ``fast=False`` sends every row the general way.
+
+    With ``validate`` each chunk is checked once it is in cache (one pass over memory).
+    """
     bsz = g.shape[0]
     out = np.empty(bsz, dtype=np.float64)
     ok = np.zeros(bsz, dtype=bool)
+    fast = fast and bsz >= _FAST_MIN
+    if validate and not fast:
+        _validate(b, g, d, p)
     if fast:
         for s in range(0, bsz, _CHUNK):
             e = min(s + _CHUNK, bsz)
             cb, cg, cd, cp = (_columns(a, s, e) for a in (b, g, d, p))
+            if validate and not _columns_ok(cb, cg, cd, cp):
+                _validate(b[s:e], g[s:e], d[s:e], p[s:e], s)
             out[s:e], ok[s:e] = _fast_chunk(cb, cg, cd, cp, tol)
     if not ok.all():
         rest = np.flatnonzero(~ok)
@@ -355,5 +415,108 @@ def batch_min_longitudinal_margin(
     """
     if not (tol >= 0.0 and np.isfinite(tol)):
         raise GaitError(f"tol = {tol} must be a finite number >= 0")
+    b, g, d, p = _broadcast(beta, gamma, delta, phi, validate=False)
+    return _min_longitudinal(b, g, d, p, float(tol), fast=True, validate=validate)
+
+
+# ------------------------------------------------------------ static margin
+def _static_chunk(
+    bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
+) -> tuple[FloatArray, BoolArray]:
+    """Minimum static margin of a chunk in column layout ``(n, c)`` from the 2n critical
+    instants, and the rows where that is exact (no nearly coincident events)."""
+    n = gt.shape[0]
+    guard = 4.0 * tol + 1e-12
+    eye = np.eye(n, dtype=bool)
+    # u[e, j]: time since leg j's touchdown at event e (n touchdowns, then n lift-offs).
+    dij = pt[:, None, :] - pt[None, :, :]
+    dij -= np.floor(dij)
+    lift = pt + bt
+    lift -= np.floor(lift)
+    lij = lift[:, None, :] - pt[None, :, :]
+    lij -= np.floor(lij)
+    u = np.concatenate([dij, lij], axis=0)  # (2n, n, c)
+    # Circular distance of each event to every other leg's touchdown and lift-off.
+    s = bt[None, :, :] - u
+    np.abs(s, out=s)
+    near = np.minimum(np.minimum(u, 1.0 - u), np.minimum(s, 1.0 - s))
+    near[np.concatenate([eye, eye])] = 1.0
+    ok: BoolArray = near.min(axis=(0, 1)) > guard
+    full = bt == 1.0
+    own = bt < 1.0 - guard
+    if tol >= 1e-15:
+        own |= full
+    ok &= np.all(own, axis=0)
+    # A leg's own events: just before its touchdown it is at u = 1 (down iff beta = 1),
+    # just after its lift-off it is up, or at u = 0 if beta = 1.
+    u[:n][eye] = 1.0
+    u[n:][eye] = np.where(full, 0.0, 2.0)
+    x = gt[None, :, :] - u  # (2n, n, c)
+    pen = np.where(u <= bt[None, :, :], 0.0, -np.inf)
+    y = np.broadcast_to(dt[None, :, :], x.shape)
+    # Def. 4 as min over unit theta of max over feet of p . theta (the support function);
+    # its minimum lies on a pair normal or opposite a foot, so those directions suffice.
+    i, k = np.triu_indices(n, 1)
+    nx = y[:, i] - y[:, k]
+    ny = x[:, k] - x[:, i]
+    tx = np.concatenate([nx, -nx, -x], axis=1)  # (2n, D, c)
+    ty = np.concatenate([ny, -ny, -y], axis=1)
+    with np.errstate(over="ignore", under="ignore"):
+        norm = tx * tx
+        norm += ty * ty
+    if norm.min() > 1e-280 and norm.max() < 1e280:  # no under/overflow: 15x faster than hypot
+        np.sqrt(norm, out=norm)
+    else:
+        norm = np.hypot(tx, ty)
+    zero = norm == 0.0
+    if zero.any():
+        tx[zero] = 1.0
+        norm[zero] = 1.0
+    tx /= norm
+    ty /= norm
+    best = np.full(tx.shape, -np.inf)
+    tmp = np.empty_like(tx)
+    t2 = np.empty_like(tx)
+    for j in range(n):
+        np.multiply(tx, x[:, j : j + 1], out=tmp)
+        np.multiply(ty, y[:, j : j + 1], out=t2)
+        tmp += t2
+        tmp += pen[:, j : j + 1]
+        np.maximum(best, tmp, out=best)
+    value: FloatArray = best.min(axis=(0, 1))
+    return value, ok
+
+
+def batch_min_static_margin(
+    beta: ArrayLike,
+    gamma: ArrayLike,
+    delta: ArrayLike,
+    phi: ArrayLike,
+    *,
+    tol: float = EVENT_TOL,
+    validate: bool = True,
+) -> FloatArray:
+    """Minimum static stability margin (Def. 4) over the cycle of each gait in a batch.
+
+    Same conventions as ``batch_min_longitudinal_margin`` and the same values as
+    ``creep_env.margins.min_static_margin`` (to 1e-12). The margin is concave within a
+    phase and monotone in the set of feet down, so its minimum is one of the 2n values
+    just before a touchdown or just after a lift-off; rows with nearly coincident events
+    (singular gaits) are evaluated by the single-gait path instead.
+    """
+    if not (tol >= 0.0 and np.isfinite(tol)):
+        raise GaitError(f"tol = {tol} must be a finite number >= 0")
+    from creep_env.margins import min_static_margin
+
     b, g, d, p = _broadcast(beta, gamma, delta, phi, validate)
-    return _min_longitudinal(b, g, d, p, float(tol), fast=True)
+    bsz = g.shape[0]
+    out = np.empty(bsz, dtype=np.float64)
+    ok = np.empty(bsz, dtype=bool)
+    for s in range(0, bsz, _STATIC_CHUNK):
+        e = min(s + _STATIC_CHUNK, bsz)
+        cb, cg, cd, cp = (_columns(a, s, e) for a in (b, g, d, p))
+        out[s:e], ok[s:e] = _static_chunk(cb, cg, cd, cp, float(tol))
+    for r in np.flatnonzero(~ok):
+        gait = GaitFormula(b[r].tolist(), g[r].tolist(), d[r].tolist(), p[r].tolist())
+        out[r] = min_static_margin(gait, tol)
+    return out

@@ -13,7 +13,7 @@ import pytest
 
 pytest.importorskip("yaml")
 
-from creep_env.cli import main  # noqa: E402
+from creep_env.cli import main
 
 TINY = """\
 name: tiny
@@ -35,12 +35,15 @@ log:
   eval_every: 128
   checkpoint_every: 256
   tensorboard: {tb}
+eval:
+  figure: {fig}
 """
 
 
-def tiny_config(tmp_path: Path, tensorboard: bool = False, name: str = "tiny.yaml") -> Path:
-    p = tmp_path / name
-    p.write_text(TINY.format(tb="true" if tensorboard else "false"), encoding="utf-8")
+def tiny_config(tmp_path: Path, tensorboard: bool = False, figure: bool = False) -> Path:
+    p = tmp_path / "tiny.yaml"
+    text = TINY.format(tb=str(tensorboard).lower(), fig=str(figure).lower())
+    p.write_text(text, encoding="utf-8")
     return p
 
 
@@ -56,7 +59,7 @@ def learned_gaits(run: Path) -> list[dict]:  # type: ignore[type-arg]
 def test_train_evaluate_compare_through_the_cli(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    cfg = tiny_config(tmp_path, tensorboard=True)
+    cfg = tiny_config(tmp_path, tensorboard=True, figure=True)
     run = tmp_path / "run"
     assert main(["train", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0
     for name in ("config.yaml", "command.txt", "meta.json", "progress.csv", "model.zip",
@@ -116,7 +119,9 @@ def test_same_seed_same_gait_and_resume_continues_exactly(tmp_path: Path) -> Non
 
 
 @pytest.mark.train
-def test_train_refuses_to_overwrite_a_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_train_refuses_to_overwrite_a_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     cfg = tiny_config(tmp_path)
     run = tmp_path / "run"
     assert main(["train", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0

@@ -103,11 +103,11 @@ def test_yaml_exponents_and_underscores_are_numbers(tmp_path: Path) -> None:
 def test_consistency_checks(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"ppo\.batch_size.*does not divide"):
         load_config(write(tmp_path, "ppo:\n  n_envs: 10\n  n_steps: 1\n  batch_size: 4\n"))
-    with pytest.raises(ConfigError, match="exactly one of env.beta and env.beta_range"):
+    with pytest.raises(ConfigError, match=r"exactly one of env\.beta and env\.beta_range"):
         load_config(write(tmp_path, "env:\n  beta: null\n", "c.yaml"))
-    with pytest.raises(ConfigError, match="lo must be < hi"):
+    with pytest.raises(ConfigError, match=r"lo must be < hi"):
         load_config(write(tmp_path, "env:\n  beta_range: [0.9, 0.8]\n", "d.yaml"))
-    with pytest.raises(ConfigError, match="needs a fixed env.beta"):
+    with pytest.raises(ConfigError, match=r"needs a fixed env\.beta"):
         load_config(write(tmp_path, "algo: cma\nenv:\n  beta_range: [0.8, 0.9]\n", "e.yaml"))
 
 
@@ -141,3 +141,23 @@ def test_every_shipped_config_loads(path: Path) -> None:
         assert expand(load_sweep(path))
     else:
         load_config(path)
+
+
+def test_every_config_key_is_documented() -> None:
+    import dataclasses
+    import typing
+
+    docs = (REPO / "docs" / "agents.md").read_text(encoding="utf-8")
+
+    def keys(cls: type, prefix: str = "") -> list[str]:
+        out = []
+        hints = typing.get_type_hints(cls)
+        for f in dataclasses.fields(cls):
+            if dataclasses.is_dataclass(hints[f.name]):
+                out += keys(hints[f.name], f"{prefix}{f.name}.")
+            else:
+                out.append(f"{prefix}{f.name}")
+        return out
+
+    missing = [k for k in keys(ExperimentConfig) if f"| `{k}` |" not in docs]
+    assert not missing, f"docs/agents.md lacks rows for {missing}"

@@ -109,6 +109,8 @@ def test_mujoco_id_check_env() -> None:
     if not _mujoco_ready():
         pytest.skip("mujoco or creep_env.physics.env not importable")
     check_env(gym.make(MUJOCO_ENV_ID).unwrapped)
+    sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
+    sb3_checker.check_env(gym.make(MUJOCO_ENV_ID).unwrapped, warn=True)
 
 
 # ---------------------------------------------------------------------- keywords
@@ -265,22 +267,39 @@ def test_optimum_and_regret() -> None:
     assert info["table_i"] is not None
 
 
-def test_sequence_optimum_default_geometry_vs_table_i() -> None:
-    """In the default quadruped geometry (strokes of one stride) 1342 cannot reach
-    Table I's 3/2 beta - 5/4; a longer reach can. The info keeps both numbers."""
-    env = CreepingGaitEnv(beta=0.9)
-    enc = env.encoding
-    env.reset(seed=0)
+def test_sequence_optimum_vs_table_i() -> None:
+    """With one-stride workspaces 1342 cannot reach Table I's 3/2 beta - 5/4 (the oracle
+    gives 3/4 beta - 5/8 at beta = 0.9); two-stride ones can. The info keeps both."""
+    one = LegGeometry([0.5, 0.5, -0.5, -0.5], 0.5)
+    two = LegGeometry([1.0, 1.0, -1.0, -1.0], 1.0)
     keys = {"1423": (0.0, 1.0, -1.0), "1342": (1.0, -1.0, 0.0)}
-    for seq, k in keys.items():
-        action = np.array([*k, 0, 0, 0, 0, 0, 0, 0, 0], dtype=np.float32)
-        assert enc.decode(action, 0.9).sequence == seq
-        *_, info = env.step(action)
-        assert info["table_i"] == pytest.approx({"1423": 0.15, "1342": 0.1}[seq])
-        if seq == "1423":
-            assert info["sequence_optimum"] == pytest.approx(0.15, abs=1e-9)
-        else:
-            assert info["sequence_optimum"] == pytest.approx(0.05, abs=1e-9)
+    expected = {(one, "1423"): 0.15, (one, "1342"): 0.05, (two, "1423"): 0.15, (two, "1342"): 0.1}
+    for geometry in (one, two):
+        env = CreepingGaitEnv(beta=0.9, geometry=geometry)
+        env.reset(seed=0)
+        for seq, k in keys.items():
+            action = np.array([*k, 0, 0, 0, 0, 0, 0, 0, 0], dtype=np.float32)
+            assert env.encoding.decode(action, 0.9).sequence == seq
+            *_, info = env.step(action)
+            assert info["sequence"] == seq
+            assert info["table_i"] == pytest.approx({"1423": 0.15, "1342": 0.1}[seq])
+            assert info["sequence_optimum"] == pytest.approx(expected[geometry, seq], abs=1e-9)
+            assert info["optimum"] == pytest.approx(0.15, abs=1e-15)
+
+
+def test_optimum_from_oracle_when_eq38_does_not_fit() -> None:
+    """Front workspace [0, 0.95], hind [-1.5, -0.55]: Eq. 38 would need a <= 0.5 (front)
+    and a >= 1 (hind) at beta = 0.9; the oracle decides (and finds less than 0.15)."""
+    geometry = LegGeometry([0.475, 0.475, -1.025, -1.025], 0.475)
+    env = CreepingGaitEnv(beta=0.9, geometry=geometry)
+    assert not env.task.closed_form
+    env.reset(seed=0)
+    *_, info = env.step(env.action_space.sample())
+    from creep_env.oracle import best_creeping_gait
+
+    best = best_creeping_gait(4, 0.9, geometry)
+    assert best.margin is not None and best.margin < 0.15
+    assert info["optimum"] == pytest.approx(best.margin, abs=1e-12)
 
 
 def test_static_reward_and_stride_length() -> None:
@@ -429,6 +448,19 @@ def test_docstring_has_gymnasium_sections() -> None:
     assert headings == expected
 
 
+def test_docstring_info_keys_match_info() -> None:
+    doc = inspect.getdoc(CreepingGaitEnv) or ""
+    section = doc.split("## Info", 1)[1].split("## Arguments", 1)[0]
+    documented = set()
+    for line in section.splitlines():
+        if line.startswith("* "):
+            documented |= set(re.findall(r"``(\w+)``", line.split(":", 1)[0]))
+    env = CreepingGaitEnv()
+    env.reset(seed=0)
+    *_, info = env.step(env.action_space.sample())
+    assert documented == set(info) == INFO_KEYS
+
+
 def test_docstring_observation_table_matches_space() -> None:
     doc = inspect.getdoc(CreepingGaitEnv) or ""
     rows = _table(doc, "| Index | Observation")
@@ -468,3 +500,20 @@ def test_docstring_arguments_table_matches_signature() -> None:
         else:
             documented = eval(typ.replace("\\|", "|"), {"LegGeometry": LegGeometry})
             assert documented == annotation, name
+
+
+def test_core_import_needs_no_torch_sb3_or_matplotlib() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, gymnasium as gym, creep_env;"
+        "env = gym.make('creep_env/CreepingGait-v0'); env.reset(seed=0);"
+        "env.step(env.action_space.sample());"
+        "v = gym.make_vec('creep_env/CreepingGait-v0', num_envs=2,"
+        " vectorization_mode='vector_entry_point'); v.reset(seed=0);"
+        "bad = [m for m in ('torch', 'stable_baselines3', 'matplotlib', 'mujoco')"
+        " if m in sys.modules]; print(bad)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from creep_env import GaitFormula, interference, min_longitudinal_margin
 from creep_env.batch import batch_min_longitudinal_margin
@@ -16,9 +18,11 @@ from creep_env.paper import TABLE_I, eq38_gait, eq78_gait, table_i_margin
 
 BETAS = [0.76, 0.8, 0.83, 0.9, 0.95, 0.99]
 SEQUENCES = list(TABLE_I)
-LONG_REACH = LegGeometry([2.0, 2.0, -2.0, -2.0], 2.0)
-"""Front [0, 4], hind [-4, 0]: room for every Table I optimum (the default's one-stride
-workspaces are too short for 1342 and 1243)."""
+ONE_STRIDE = LegGeometry([0.5, 0.5, -0.5, -0.5], 0.5)
+"""Front [0, 1], hind [-1, 0]: strokes of one stride (too short for the Table I optima
+of 1342 and 1243 above beta = 5/6)."""
+TWO_STRIDES = LegGeometry([1.0, 1.0, -1.0, -1.0], 1.0)
+"""Front [0, 2], hind [-2, 0]: room for every Table I optimum."""
 
 
 def _f32(values: list[float]) -> np.ndarray:
@@ -49,8 +53,11 @@ def _close_gaits(a: GaitFormula, b: GaitFormula, tol: float = 1e-12) -> bool:
 
 @pytest.mark.parametrize("encoding", ["ordered", "raw"])
 @pytest.mark.parametrize("beta", BETAS)
-def test_hand_built_eq78_action_reaches_optimum(encoding: str, beta: float) -> None:
-    env = CreepingGaitEnv(encoding=encoding, beta=beta)
+@pytest.mark.parametrize("geometry", [None, ONE_STRIDE, TWO_STRIDES])
+def test_hand_built_eq78_action_reaches_optimum(
+    encoding: str, beta: float, geometry: LegGeometry | None
+) -> None:
+    env = CreepingGaitEnv(encoding=encoding, beta=beta, geometry=geometry)
     # Eq. 78: gamma = (beta, beta, 0, 0): front at the bottom of [0, 1], hind at the top
     action = hand_action(encoding, beta, [-1.0, -1.0, 1.0, 1.0])
     reward, info = _step(env, action, beta)
@@ -65,18 +72,23 @@ def test_hand_built_eq78_action_reaches_optimum(encoding: str, beta: float) -> N
 
 @pytest.mark.parametrize("encoding", ["ordered", "raw"])
 @pytest.mark.parametrize("beta", BETAS)
-def test_hand_built_eq38_action_reaches_optimum(encoding: str, beta: float) -> None:
-    env = CreepingGaitEnv(encoding=encoding, beta=beta)
-    # Eq. 38 with a = 1/2: gamma = (1/2 + beta/2, ., -1/2 + beta/2, .), mid-workspace
+@pytest.mark.parametrize(("geometry", "a"), [(ONE_STRIDE, 0.5), (TWO_STRIDES, 1.0)])
+def test_hand_built_eq38_action_reaches_optimum(
+    encoding: str, beta: float, geometry: LegGeometry, a: float
+) -> None:
+    env = CreepingGaitEnv(encoding=encoding, beta=beta, geometry=geometry)
+    # placements 0 = mid-workspace: gamma = (a + beta/2, ., -a + beta/2, .) with
+    # a = half the workspace length (Eq. 38)
     action = hand_action(encoding, beta, [0.0, 0.0, 0.0, 0.0])
     reward, info = _step(env, action, beta)
     assert reward == pytest.approx(beta - 0.75, abs=1e-12)
-    assert _close_gaits(GaitFormula.from_dict(info["gait"]), eq38_gait(beta, a=0.5))
+    assert _close_gaits(GaitFormula.from_dict(info["gait"]), eq38_gait(beta, a=a))
+    assert info["optimum"] == pytest.approx(beta - 0.75, abs=1e-15)
 
 
 @pytest.mark.parametrize("encoding", ["ordered", "raw"])
 def test_encode_eq38_family_round_trip(encoding: str) -> None:
-    enc = make_encoding(encoding, 4)
+    enc = make_encoding(encoding, 4, ONE_STRIDE)
     rng = np.random.default_rng(0)
     for beta in BETAS:
         for a in rng.uniform(beta / 2, 1 - beta / 2, 5):
@@ -91,8 +103,8 @@ def test_encode_eq38_family_round_trip(encoding: str) -> None:
 @pytest.mark.parametrize("beta", [0.8, 0.9, 0.95])
 @pytest.mark.parametrize("sequence", SEQUENCES)
 def test_each_sequence_reaches_table_i(encoding: str, beta: float, sequence: str) -> None:
-    env = CreepingGaitEnv(encoding=encoding, beta=beta, geometry=LONG_REACH)
-    best = optimise_sequence(sequence, beta, LONG_REACH)
+    env = CreepingGaitEnv(encoding=encoding, beta=beta, geometry=TWO_STRIDES)
+    best = optimise_sequence(sequence, beta, TWO_STRIDES)
     assert best.gait is not None
     reward, info = _step(env, env.encoding.encode(best.gait), beta)
     assert info["sequence"] == sequence
@@ -180,6 +192,14 @@ def test_raw_snap_tolerance() -> None:
     gait = enc.decode(a, beta)
     assert gait.phi[2] == pytest.approx(0.1, abs=1e-15)
     assert (gait.phi[2] + beta) % 1.0 == pytest.approx(0.0, abs=1e-15)
+    # chains through leg 1 and a cycle of links decode the same in the batch
+    chain = np.array([[0.0, 2 * (0.1 + 2e-7) - 1, 2 * (0.2 - 3e-7) - 1, 0, 0, 0, 0]])
+    cycle = np.array([[2 * 0.25 - 1, 2 * 0.5 - 1, 2 * (0.75 + 1e-7) - 1, 0, 0, 0, 0]])
+    for acts, b in ((np.vstack([a, chain[0]]), beta), (cycle, 0.75)):
+        *_, p = enc.decode_batch(acts, b)
+        for k in range(len(acts)):
+            assert tuple(p[k]) == enc.decode(acts[k], b).phi
+    assert enc.decode(cycle[0], 0.75).phi == (0.0, 0.25, 0.5, 0.75)
 
 
 @pytest.mark.parametrize("encoding", ["ordered", "raw"])
@@ -235,3 +255,36 @@ def test_make_encoding_errors() -> None:
         enc.decode_batch(np.zeros((3, 10)), 0.9)
     with pytest.raises(ValueError, match="non-finite"):
         enc.decode_batch(np.full((2, 11), np.inf), 0.9)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    action=st.lists(st.floats(-2.0, 2.0, width=32), min_size=11, max_size=11),
+    beta=st.floats(0.75, 0.999999),  # swings shorter than EVENT_TOL count as instants
+)
+def test_ordered_decode_properties(action: list[float], beta: float) -> None:
+    enc = make_encoding("ordered", 4)
+    gait = enc.decode(np.array(action, dtype=np.float32), beta)
+    assert gait.is_creeping
+    assert not interference(gait).interferes
+    assert gait.sequence in SEQUENCES
+    m = min_longitudinal_margin(gait)
+    assert m <= beta - 0.75 + 1e-12  # nothing beats Table I's crawl (beta < 1)
+    _, g, _, p = enc.decode_batch(np.array([action], dtype=np.float32), beta)
+    assert tuple(p[0]) == gait.phi and tuple(g[0]) == gait.gamma
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    action=st.lists(st.floats(-1.0, 1.0, width=32), min_size=7, max_size=7),
+    beta=st.floats(0.05, 1.0),
+)
+def test_raw_decode_properties(action: list[float], beta: float) -> None:
+    enc = make_encoding("raw", 4)
+    gait = enc.decode(np.array(action, dtype=np.float32), beta)
+    assert not interference(gait).interferes
+    raw_phi = [0.0] + [((a + 1.0) * 0.5) % 1.0 for a in np.float32(action[:3]).tolist()]
+    for got, want in zip(gait.phi, raw_phi, strict=True):  # a snap moves a phase <= ~4e-6
+        assert min(abs(got - want), 1 - abs(got - want)) <= 4 * enc.snap_tol + 1e-12
+    *_, p = enc.decode_batch(np.array([action], dtype=np.float32), beta)
+    assert tuple(p[0]) == gait.phi

@@ -133,11 +133,11 @@ def test_integer_too_large_for_a_float() -> None:
 
 
 def test_numpy_scalars() -> None:
-    g = GaitFormula(np.float32(0.75), np.ones(4), np.array(DELTA4), np.array(GOOD["phi"]))
+    beta: Any = np.float32(0.75)  # a number, though not a float
+    g = GaitFormula(beta, list(np.ones(4)), list(np.array(DELTA4)), list(np.array(GOOD["phi"])))
     assert g.beta == (0.75,) * 4 and g.is_regular
-    assert (
-        GaitFormula(np.int64(1), *(GOOD[k] for k in ("gamma", "delta", "phi"))).beta == (1.0,) * 4
-    )
+    one: Any = np.int64(1)
+    assert GaitFormula(one, GOOD["gamma"], GOOD["delta"], GOOD["phi"]).beta == (1.0,) * 4
 
 
 @pytest.mark.parametrize("missing", ["beta", "gamma", "delta", "phi"])
@@ -256,7 +256,9 @@ def gaits4(distinct: bool = True) -> st.SearchStrategy[GaitFormula]:
     """Random quadruped gaits; with ``distinct`` the touchdowns are 0.01 apart or more."""
     unit = st.floats(0.0, 1.0, exclude_max=True)
 
-    def build(beta: list[float], gamma: list[float], delta: list[float], phi: list[float]):
+    def build(
+        beta: list[float], gamma: list[float], delta: list[float], phi: list[float]
+    ) -> GaitFormula:
         return GaitFormula(beta, gamma, delta, [0.0, *phi])
 
     phis = st.lists(unit, min_size=3, max_size=3)

@@ -134,12 +134,12 @@ def sampled_static(g: GaitFormula, t: Array) -> Array:
     dirs /= norm[..., None]
     proj = dirs[:, :, None, 0] * x[:, None, :] + dirs[:, :, None, 1] * yy[:, None, :]
     proj = np.where(down[:, None, :], proj, -np.inf)
-    result: Array = proj.max(axis=2).min(axis=1)
+    result: Array = np.asarray(proj.max(axis=2).min(axis=1), dtype=np.float64)
     return result
 
 
 def grid(h: float = H) -> Array:
-    return (np.arange(round(1 / h)) + OFFSET) * h
+    return (np.arange(round(1 / h), dtype=np.float64) + OFFSET) * h
 
 
 def check_dense(g: GaitFormula, exact: float, sampled: Array, h: float) -> None:
@@ -184,7 +184,8 @@ def _random_gait(rnd: np.random.Generator) -> GaitFormula:
     phi = rnd.random(n)
     phi[0] = 0.0
     sign = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
-    return GaitFormula(beta, rnd.uniform(-1, 1, n), sign * rnd.uniform(0.05, 1, n), phi)
+    gamma, delta = rnd.uniform(-1, 1, n), sign * rnd.uniform(0.05, 1, n)
+    return GaitFormula(beta.tolist(), gamma.tolist(), delta.tolist(), phi.tolist())
 
 
 def test_dense_sampler_matches_gait_support() -> None:

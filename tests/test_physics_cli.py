@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -22,6 +24,19 @@ def _gait_file(tmp_path: Path, text: str, name: str = "gait.json") -> str:
     path = tmp_path / name
     path.write_text(text)
     return str(path)
+
+
+def test_core_and_cli_work_without_mujoco() -> None:
+    # the core package and ``creep --help`` must not need MuJoCo
+    code = (
+        "import sys; sys.modules['mujoco'] = None\n"
+        "import creep_env, creep_env.envs\n"
+        "from creep_env.cli import build_parser\n"
+        "text = build_parser().format_help()\n"
+        "assert all(c in text for c in ('probe', 'walk', 'render')), text\n"
+        "assert 'creep_env.physics.model' not in sys.modules\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 
 def test_probe_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -103,6 +103,21 @@ def test_docstring_tables_match_the_spaces() -> None:
     env.close()
 
 
+def test_arguments_table_is_the_signature() -> None:
+    import inspect
+
+    doc = CreepingGaitMujocoEnv.__doc__ or ""
+    table = doc[doc.index("## Arguments") : doc.index("## Version History")]
+    rows = [line.split("|")[1:4] for line in table.splitlines() if line.strip().startswith("| ")]
+    documented = {name.strip(): default.strip() for name, _, default in rows[1:]}
+    params = inspect.signature(CreepingGaitMujocoEnv.__init__).parameters
+    actual = {k: p.default for k, p in params.items() if k != "self"}
+    assert set(documented) == set(actual)
+    for name, default in actual.items():
+        shown = f'"{default}"' if isinstance(default, str) else repr(default)
+        assert documented[name] == shown, name
+
+
 def test_bad_arguments_raise() -> None:
     with pytest.raises(ValueError, match="cycles"):
         CreepingGaitMujocoEnv(cycles=0)

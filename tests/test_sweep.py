@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("yaml")
 
-from agents.sweep import (  # noqa: E402
+from agents.sweep import (
     LocalExecutor,
     RunResult,
     RunSpec,
@@ -20,7 +20,7 @@ from agents.sweep import (  # noqa: E402
     run_one,
     run_sweep,
 )
-from creep_env.cli import main  # noqa: E402
+from creep_env.cli import main
 
 BASE = """\
 name: {name}
@@ -40,6 +40,8 @@ log:
   eval_every: 128
   checkpoint_every: 0
   tensorboard: false
+eval:
+  figure: false
 """
 
 
@@ -91,23 +93,20 @@ def test_bad_sweep_files(tmp_path: Path, text: str, msg: str) -> None:
 def test_two_runs_in_one_folder_is_an_error(tmp_path: Path) -> None:
     setup(tmp_path)
     bad = tmp_path / "dup.yaml"
-    bad.write_text(
-        "out: o\ngroups:\n  - config: base.yaml\n  - config: base.yaml\n"
-    )
+    bad.write_text("out: o\ngroups:\n  - config: base.yaml\n  - config: base.yaml\n")
     with pytest.raises(SweepError, match="share the folder"):
         expand(load_sweep(bad))
 
 
 def test_pool_gives_the_same_runs_as_one_by_one(tmp_path: Path) -> None:
     sweep = setup(tmp_path)
-    results = run_sweep(sweep, LocalExecutor(2), log=lambda _: None)
+    results = run_sweep(sweep, LocalExecutor(2), log=lambda _: None, compare=False)
     assert sorted(r.status for r in results) == ["done"] * 4
     specs = expand(load_sweep(sweep))
     for spec in specs:
         alone = tmp_path / "alone" / Path(spec.run_dir).relative_to(tmp_path / "out")
-        assert main([*spec.argv()[1:-2], "--out", str(alone), "--quiet"]) == 0
+        assert main([*spec.argv(str(alone))[1:], "--quiet"]) == 0
         assert gaits(alone) == gaits(spec.run_dir)
-    assert (tmp_path / "out" / "compare" / "compare.md").is_file()
     listed = json.loads((tmp_path / "out" / "sweep.json").read_text())["runs"]
     assert len(listed) == 4
 

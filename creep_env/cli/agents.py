@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import os
 import shutil
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -34,8 +33,21 @@ def _need_train_extra() -> None:
         ) from None
 
 
-def _argv() -> list[str]:
-    return ["creep", *sys.argv[1:]]
+def _argv(args: argparse.Namespace) -> list[str]:
+    """The command as parsed (equivalent to what was typed, also when ``main`` is called
+    with an argument list instead of ``sys.argv``)."""
+    out = ["creep", args.command]
+    if getattr(args, "algo", None) and args.command == "baseline":
+        out.append(args.algo)
+    for opt in ("config", "seed", "out", "resume"):
+        value = getattr(args, opt, None)
+        if value is not None:
+            out += [f"--{opt}", str(value)]
+    for item in getattr(args, "set", None) or []:
+        out += ["--set", item]
+    if getattr(args, "quiet", False):
+        out.append("--quiet")
+    return out
 
 
 def _load(args: argparse.Namespace, algo: str | None = None) -> Any:
@@ -89,7 +101,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if not cfg_path.exists():
             raise AgentsCommandError(f"--resume {run}: no config.yaml there (not a run folder)")
         cfg = config_from_dict(read_yaml(cfg_path), str(cfg_path))
-        ev = train(cfg, run, argv=_argv(), resume=True, quiet=args.quiet)
+        ev = train(cfg, run, argv=_argv(args), resume=True, quiet=args.quiet)
     else:
         if not args.config:
             raise AgentsCommandError("--config FILE is required (or --resume DIR)")
@@ -99,7 +111,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
                 f"{args.config} is a {cfg.algo} config: use `creep baseline {cfg.algo}`"
             )
         run = Path(args.out) if args.out else _default_out(cfg)
-        ev = train(cfg, run, argv=_argv(), resume=False, quiet=args.quiet)
+        ev = train(cfg, run, argv=_argv(args), resume=False, quiet=args.quiet)
     _print_evaluation(ev, run)
     return 0
 
@@ -110,7 +122,7 @@ def _cmd_baseline(args: argparse.Namespace) -> int:
 
     cfg = _load(args, algo=args.algo)
     run = Path(args.out) if args.out else _default_out(cfg)
-    ev = run_baseline(cfg, run, argv=_argv(), quiet=args.quiet)
+    ev = run_baseline(cfg, run, argv=_argv(args), quiet=args.quiet)
     _print_evaluation(ev, run)
     return 0
 
@@ -188,10 +200,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     (out / _DEMO_MARKER).write_text("written by creep demo; removed by the next demo\n")
     cfg = load_config(args.config, {"seed": args.seed})
     print(f"demo: training {args.config} (seed {cfg.seed}, {cfg.total_steps:,} env steps)")
-    ev = train(cfg, out / "ppo", argv=_argv(), quiet=args.quiet)
+    ev = train(cfg, out / "ppo", argv=_argv(args), quiet=args.quiet)
     _print_evaluation(ev, out / "ppo")
     oracle = load_config(args.config, {"seed": args.seed, "algo": "oracle"})
-    run_baseline(oracle, out / "oracle", argv=_argv(), quiet=True)
+    run_baseline(oracle, out / "oracle", argv=_argv(args), quiet=True)
     summaries = compare_runs([out / "ppo", out / "oracle"], out / "compare")
     print()
     print(markdown_table(summaries), end="")

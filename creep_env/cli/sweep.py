@@ -23,7 +23,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             print(" ".join(s.argv()))
         print(f"{len(specs)} runs")
         return 0
-    executor = make_executor(args.backend, args.max_parallel)
+    executor = make_executor(args.backend, args.max_parallel, args.address)
     results = run_sweep(args.sweep, executor, compare=not args.no_compare)
     failed = [r for r in results if r.status == "failed"]
     if failed:
@@ -44,7 +44,13 @@ def register(sub: Any) -> None:
         "checkpoint. Writes OUT/sweep.json and OUT/compare/.",
     )
     p.add_argument("sweep", help="sweep file (YAML)")
-    p.add_argument("--backend", choices=("local",), default="local", help="executor")
+    p.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="executor: a process pool on this machine (default) or Ray",
+    )
+    p.add_argument("--address", default=None, help="--backend ray: cluster address (or auto)")
     p.add_argument(
         "--max-parallel", type=int, default=None, help="worker processes (default: cores)"
     )

@@ -128,11 +128,9 @@ class GaitTask:
         self.encoding: Encoding = make_encoding(
             encoding, self.n_legs, self.geometry, snap_tol=snap_tol
         )
-        default_ws = LegGeometry.default(4)
-        self.closed_form = self.n_legs == 4 and all(
-            self.geometry.workspace(leg) == default_ws.workspace(leg) for leg in range(1, 5)
-        )
-        """Quadruped with the paper's workspaces: optima from Table I (no LP)."""
+        self.closed_form = self.eq38_fits(hi)
+        """Quadruped whose workspaces hold an Eq. 38 crawl at every beta of the task: the
+        optimum is Table I's ``beta - 3/4`` (no LP)."""
         self._evaluator = Evaluator(self.encoding.delta)
         self._table_i: dict[tuple[str, float], float | None] = {}
         self._optimum: dict[float, float | None] = {}
@@ -177,6 +175,21 @@ class GaitTask:
         return b
 
     # --------------------------------------------------------------- optima
+    def eq38_fits(self, beta: float) -> bool:
+        """Whether some Eq. 38 crawl (``a >= beta/2``, strokes ``[+-a - beta/2, +-a +
+        beta/2]``) fits the quadruped's workspaces at ``beta`` with symmetric feet (then
+        Table I's ``beta - 3/4`` is this geometry's optimum: no gait beats it, Thm. 7)."""
+        if self.n_legs != 4:
+            return False
+        geo = self.geometry
+        lo_f = max(geo.workspace(1)[0], geo.workspace(2)[0])
+        hi_f = min(geo.workspace(1)[1], geo.workspace(2)[1])
+        lo_h = max(geo.workspace(3)[0], geo.workspace(4)[0])
+        hi_h = min(geo.workspace(3)[1], geo.workspace(4)[1])
+        a_min = max(beta / 2, lo_f + beta / 2, beta / 2 - hi_h)
+        a_max = min(hi_f - beta / 2, -lo_h - beta / 2)
+        return a_min <= a_max + 1e-12
+
     def optimum(self, beta: float) -> float | None:
         """Best minimum longitudinal margin of any regular creeping gait at ``beta``
         (strides): ``beta - 3/4`` (Table I) for the paper's quadruped, else the oracle;
@@ -186,7 +199,7 @@ class GaitTask:
         value: float | None
         if not self.creeping_threshold <= beta < 1.0:
             value = None
-        elif self.closed_form:
+        elif self.eq38_fits(beta):
             from creep_env.paper import table_i_margin
 
             value = table_i_margin("1423", beta)
@@ -368,21 +381,33 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Info
 
-    ``step`` returns plain JSON-ready values: ``beta``; ``gait`` (dict of lists ``beta``,
-    ``gamma``, ``delta``, ``phi``: ``GaitFormula.from_dict`` rebuilds it); ``sequence``
-    ("1423"); ``gait_name`` ("crawl" for 1423); ``creeping``; ``singular``;
-    ``interference`` (Eq. 50-51: always False, by construction: the geometry's same-side
-    workspaces are checked to be disjoint at construction); ``margin_longitudinal`` and
-    ``margin_static`` (strides, unfloored, unscaled; None for ``-inf``; ``margin_static``
-    None if not computed); ``floored``;
-    ``optimum`` (best longitudinal margin any creeping gait reaches at beta in this
-    geometry, strides: ``beta - 3/4`` (Table I, Eq. 41) for the default quadruped, else the
-    oracle; None below ``1 - 1/n``, at beta = 1, or without ``full_info`` where it needs
-    the oracle); ``sequence_optimum`` (best of this footfall sequence in this geometry,
-    the oracle's LP, cached; None without ``full_info``); ``table_i`` (quadruped: Table I's
-    value of the sequence, which assumes no workspaces, else None); ``regret``
-    (``L * optimum - reward``, reward units; None for the static reward or without an
-    optimum). ``reset`` returns ``{"beta": beta}``.
+    ``step`` returns plain JSON-ready values (no numpy types, no inf/nan); margins in
+    strides, unfloored and unscaled:
+
+    * ``beta``: the episode's duty factor.
+    * ``gait``: the decoded formula, dict of lists ``beta``, ``gamma``, ``delta``,
+      ``phi`` (``GaitFormula.from_dict`` rebuilds it).
+    * ``sequence``: footfall sequence in the Table I convention, e.g. "1423".
+    * ``gait_name``: "crawl" for 1423, else the sequence.
+    * ``creeping``, ``singular``: Def. 5 flags of the gait.
+    * ``interference``: Eq. 50-51 violated; always False, by construction (same-side
+      workspaces are checked to be disjoint at construction).
+    * ``margin_longitudinal``: minimum longitudinal margin; None for ``-inf``.
+    * ``margin_static``: minimum static margin (Def. 4); None for ``-inf`` or when not
+      computed (``full_info=False`` with the longitudinal reward).
+    * ``floored``: the reward was floored (margin below ``margin_floor``, or ``-inf``).
+    * ``optimum``: best longitudinal margin any creeping gait reaches at this beta in
+      this geometry: ``beta - 3/4`` (Table I, Eq. 41) where an Eq. 38 crawl fits the
+      workspaces (the default quadruped's do), else the oracle; None below ``1 - 1/n``,
+      at beta = 1, or without ``full_info`` when it needs the oracle.
+    * ``sequence_optimum``: best margin of this sequence in this geometry (the oracle's
+      LP, cached); None without ``full_info``.
+    * ``table_i``: quadruped: Table I's value of the sequence (which assumes no
+      workspaces, only Eq. 50-51); else None.
+    * ``regret``: ``L * optimum - reward`` in reward units; None for the static reward
+      or without an optimum.
+
+    ``reset`` returns ``{"beta": beta}``.
 
     ## Arguments
 

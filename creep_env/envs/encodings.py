@@ -39,9 +39,10 @@ Placements (both encodings): the foot of leg ``i`` touches down at
 ``[lo_i, hi_i]`` of the ``LegGeometry``, so the whole stroke ``[gamma_i - beta,
 gamma_i]`` stays inside it. Workspaces of same-side neighbours are disjoint along x,
 so the feet never interfere (Eq. 50-51) by construction. ``delta`` is the geometry's
-``+-half_width`` (Eq. 23). For the default quadruped geometry (front ``[0, 1]``, hind
-``[-1, 0]``) Eq. 78's ``gamma = (beta, beta, 0, 0)`` is placement ``(-1, -1, 1, 1)``
-and Eq. 38 with ``a = 1/2`` is placement ``(0, 0, 0, 0)``.
+``+-half_width`` (Eq. 23). Wherever the front workspaces start and the hind ones end
+at x = 0 (the default quadruped geometry: front ``[0, 2]``, hind ``[-2, 0]``), Eq. 78's
+``gamma = (beta, beta, 0, 0)`` is placement ``(-1, -1, 1, 1)``; placement ``(0, 0, 0,
+0)`` is Eq. 38 with ``a`` = half the workspace length (``a = 1`` by default).
 
 Actions outside ``[-1, 1]`` are clipped; non-finite entries raise ``ValueError``.
 ``decode`` works in plain Python floats (the single environment's hot path);
@@ -88,7 +89,10 @@ def _wrap(x: float) -> float:
 
 
 def _wrap_array(x: FloatArray) -> FloatArray:
-    r: FloatArray = np.mod(x, 1.0)
+    """``_wrap`` on arrays, bit for bit: ``x - floor(x)`` rounds exactly like Python's
+    ``x % 1.0`` (both are the exact fractional part, rounded once) and is faster than
+    ``np.mod``."""
+    r: FloatArray = x - np.floor(x)
     r[r >= 1.0] = 0.0
     return r
 
@@ -300,20 +304,19 @@ class OrderedEncoding(Encoding):
         bsz = acts.shape[0]
         order = np.argsort(acts[:, : n - 1], axis=1, kind="stable") + 1
         raw = (acts[:, n - 1 : 2 * n - 1] + 1.0) * 0.5
-        total = np.zeros(bsz)
-        for k in range(n):
-            total = total + raw[:, k]
+        total = raw[:, 0].copy()
+        for k in range(1, n):  # left to right, as the single decoder sums
+            total += raw[:, k]
         zero = total == 0.0
-        safe = np.where(zero, 1.0, total)
-        air = 1.0 - beta
+        w = raw[:, : n - 1] / np.where(zero, 1.0, total)[:, None]
+        if zero.any():
+            w[zero] = 1.0 / n
+        air = (1.0 - beta)[:, None]
         free = 1.0 - n * air
+        t = np.cumsum(air + w * free, axis=1)  # sequential: the single decoder's sums
+        t[t >= 1.0] = _BELOW_ONE
         phi = np.zeros((bsz, n))
-        t = np.zeros(bsz)
-        rows = np.arange(bsz)
-        for k in range(n - 1):
-            w = np.where(zero, 1.0 / n, raw[:, k] / safe)
-            t = t + (air + w * free)
-            phi[rows, order[:, k]] = np.where(t < 1.0, t, _BELOW_ONE)
+        np.put_along_axis(phi, order, t, axis=1)
         return self._gamma_batch(acts[:, 2 * n - 1 :], beta), phi
 
     def encode(self, gait: GaitFormula) -> NDArray[np.float32]:
@@ -405,19 +408,23 @@ class RawEncoding(Encoding):
     def _snap_arrays(self, phi: FloatArray, beta: FloatArray) -> FloatArray:
         n = self.n_legs
         bsz = phi.shape[0]
-        b = beta[:, None]
-        lift = _wrap_array(phi + b)
+        lift = _wrap_array(phi + beta[:, None])
         d = np.abs(phi[:, None, :] - lift[:, :, None])  # [b, i, j] = |TD_j - LO_i|
-        link: BoolArray = np.less_equal(np.minimum(d, 1.0 - d), self.snap_tol)
-        link[:, np.arange(n), np.arange(n)] = False
-        pending: BoolArray = np.logical_or(link.any(axis=1), link.any(axis=2))
-        if not pending.any():
+        link_all: BoolArray = np.less_equal(np.minimum(d, 1.0 - d), self.snap_tol)
+        link_all[:, np.arange(n), np.arange(n)] = False
+        if not link_all.any():  # the usual case: nothing to snap
             return phi
-        out = phi.copy()
+        rows_with = np.flatnonzero(link_all.reshape(bsz, n * n).any(axis=1))
+        link = link_all[rows_with]
+        sub = phi[rows_with]
+        b = beta[rows_with][:, None]
+        m = sub.shape[0]
+        pending: BoolArray = np.logical_or(link.any(axis=1), link.any(axis=2))
+        out = sub.copy()
         fixed: BoolArray = np.logical_not(pending)
         fixed[:, 0] = True
         link_t = link.transpose(0, 2, 1)  # [b, i, j] = link[b, j, i]
-        rows = np.arange(bsz)[:, None]
+        rows = np.arange(m)[:, None]
         legs = np.arange(n)[None, :]
         for _ in range(2 * n):
             if fixed.all():
@@ -426,7 +433,7 @@ class RawEncoding(Encoding):
             a_ok = link & f0[:, :, None]
             b_ok = link_t & f0[:, :, None]
             cand = (a_ok | b_ok) & ~f0[:, None, :]
-            has: BoolArray = np.any(cand, axis=1)  # (B, n) over j
+            has: BoolArray = np.any(cand, axis=1)  # (m, n) over j
             i_first = np.argmax(cand, axis=1)  # lowest fixed i for each j
             use_a = a_ok[rows, i_first, legs]
             base = out[rows, i_first]
@@ -437,7 +444,9 @@ class RawEncoding(Encoding):
             if stuck.any():
                 j0 = np.argmax(~fixed, axis=1)
                 fixed[np.flatnonzero(stuck), j0[stuck]] = True
-        return out
+        result = phi.copy()
+        result[rows_with] = out
+        return result
 
     def _decode_arrays(self, acts: FloatArray, beta: FloatArray) -> tuple[FloatArray, FloatArray]:
         n = self.n_legs

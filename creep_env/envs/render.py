@@ -151,7 +151,7 @@ def _margin_plot(ax: Any, gait: GaitFormula, info: dict[str, Any]) -> None:
     ax.set_xlabel("time t (cycles)")
     ax.set_ylabel("strides")
     ax.set_title("stability margin over the cycle", size=10)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="best", fontsize=8, framealpha=0.85)
 
 
 def render_gait(gait: GaitFormula, info: dict[str, Any], reward: float) -> NDArray[np.uint8]:

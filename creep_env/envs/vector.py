@@ -18,8 +18,8 @@ Info of ``step`` (dict of arrays, cheap):
 * ``final_obs`` ``(N, 1)`` and ``final_info`` with ``beta``, ``margin_longitudinal``
   (strides, ``-inf`` where the pattern does not straddle the axis), ``margin_static``
   (only for ``reward="static"``), ``floored`` (bool), ``sequence_legs`` ``(N, n)`` int
-  (touchdown order), ``optimum`` and ``regret`` (``nan`` where unknown: the closed form
-  is used for the paper's quadruped, the oracle only with ``full_info``); each key comes
+  (touchdown order), ``optimum`` and ``regret`` (``nan`` where unknown: Table I's closed
+  form where an Eq. 38 crawl fits the geometry, the oracle only with ``full_info``); each key comes
   with its ``_key`` mask (all True), as Gymnasium's vector infos do;
 * with ``full_info=True`` also ``final_info["infos"]``: the list of the single
   environment's per-episode info dicts (slow: one Python evaluation per env).
@@ -183,7 +183,7 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
 
     def _optima(self, beta: FloatArray) -> FloatArray:
         task = self.task
-        if task.closed_form:
+        if task.closed_form and bool(np.all(beta <= task.beta_high)):
             ok = (beta >= task.creeping_threshold) & (beta < 1.0)
             return np.where(ok, beta - 0.75, np.nan)
         if not self.full_info:

@@ -37,11 +37,12 @@ from creep_env.margins import longitudinal_margin, static_margin
 __all__ = ["CONTACT_GAP_M", "Machine", "MachineSpec", "build_mjcf"]
 
 GRAVITY_M_PER_S2 = 9.81
-CONTACT_GAP_M = 0.001
-"""A foot is in contact with the floor when its lowest point is within this distance
-of it (MuJoCo reports foot-floor contacts from this gap on; they push only once the
-surfaces meet). A rigid machine on four feet is statically indeterminate: one foot
-may carry almost no load, and a force threshold would make it flicker."""
+CONTACT_GAP_M = 0.0005
+"""A foot still touches the floor (Def. 3's "remain in contact") when its lowest point
+is within this distance of it. On four feet the machine is statically indeterminate:
+with compliant servos one foot may carry no load and hover microns above the floor,
+so MuJoCo reports no contact for it although it has not left the floor; a tipping
+machine lifts its foot by centimetres."""
 
 _FOOT_GROUP = 2  # contype/conaffinity bits: feet and body touch the floor only
 _FLOOR_GROUP = 1
@@ -372,12 +373,21 @@ class Machine:
         """``(n, 3)`` world positions of the hips, metres."""
         return np.array(self.data.site_xpos[self.hip_sites], dtype=np.float64)
 
+    def foot_clearances(self) -> npt.NDArray[np.float64]:
+        """``(n,)`` height of each foot's lowest point above the floor, metres
+        (negative: penetration)."""
+        return self.foot_positions()[:, 2] - self.spec.foot_radius_m
+
+    def feet_on_floor(self) -> tuple[int, ...]:
+        """Legs whose feet are within ``CONTACT_GAP_M`` of the floor."""
+        clear = self.foot_clearances()
+        return tuple(i + 1 for i in range(self.n_legs) if clear[i] <= CONTACT_GAP_M)
+
     def contact_points(self) -> dict[int, npt.NDArray[np.float64]]:
         """``{leg: (x, y, z)}``: world points where feet push on the floor, metres.
 
-        A foot counts when MuJoCo reports a foot-floor contact, i.e. the foot is
-        within ``CONTACT_GAP_M`` of the floor; several contacts of one foot are
-        averaged.
+        These are MuJoCo's foot-floor contacts (``data.contact``, which has a contact
+        only where the surfaces meet); several contacts of one foot are averaged.
         """
         points: dict[int, list[npt.NDArray[np.float64]]] = {}
         d = self.data

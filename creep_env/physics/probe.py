@@ -11,7 +11,8 @@ formula has it at time ``t`` (supporting feet on the floor at Eq. 2-3's position
 swing feet lifted), holds every leg with its servos, starts from rest and lets
 gravity act for ``hold_s`` seconds. The verdict comes from the physics only:
 
-* every supporting foot is still in contact with the floor at the end;
+* every supporting foot is still on the floor at the end (within
+  ``model.CONTACT_GAP_M``: on four feet one foot may carry no load);
 * no lifted foot and not the body has touched the floor;
 * the body never tilted by more than ``tilt_limit_rad``.
 
@@ -59,7 +60,7 @@ class ProbeResult:
     contact_legs: tuple[int, ...]
     """Legs whose feet touch the floor at the end of the hold, from MuJoCo's contacts."""
     lost_legs: tuple[int, ...]
-    """Supporting legs that lost contact with the floor."""
+    """Supporting legs whose feet left the floor (by more than ``CONTACT_GAP_M``)."""
     stray_contact: bool
     """A lifted foot or the body touched the floor during the hold."""
     tilt_rad: float
@@ -152,7 +153,8 @@ def probe(
         if max_tilt > tilt_limit_rad and stray:
             break  # fallen: nothing left to learn
     contacts = tuple(machine.contact_points())
-    lost = tuple(leg for leg in stance if leg not in contacts)
+    on_floor = machine.feet_on_floor()
+    lost = tuple(leg for leg in stance if leg not in on_floor)
     lon, sta = machine.measured_margins()
     tilt = machine.tilt()
     stable = not lost and not stray and max_tilt <= tilt_limit_rad
@@ -165,8 +167,8 @@ def probe(
         stray_contact=stray,
         tilt_rad=tilt,
         max_tilt_rad=max_tilt,
-        margin_longitudinal=lon,
-        margin_static=sta,
+        margin_longitudinal=float(lon),
+        margin_static=float(sta),
         kinematic_longitudinal=longitudinal_margin(kin_points),
         kinematic_static=static_margin(kin_points),
         hold_s=done * spec.timestep_s,
