@@ -254,8 +254,9 @@ def run_one(spec: RunSpec) -> RunResult:
             run_baseline(cfg, run_dir, argv=argv, quiet=True)
         ev = read_evaluation(run_dir)
         return RunResult(spec.run_dir, "done", bool(ev.get("success")), time.perf_counter() - t0)
-    except (ValueError, OSError) as exc:
-        return RunResult(spec.run_dir, "failed", None, time.perf_counter() - t0, str(exc))
+    except Exception as exc:  # one failed run must not stop the sweep; it is reported
+        kind = "" if isinstance(exc, ValueError | OSError) else f"{type(exc).__name__}: "
+        return RunResult(spec.run_dir, "failed", None, time.perf_counter() - t0, kind + str(exc))
 
 
 class Executor(Protocol):

@@ -61,6 +61,12 @@ _BIG = 1e200
 _INVALID = -1e100
 """Candidate margins below this came from a pattern that does not straddle the axis."""
 
+_CLUSTER = 1e-14
+"""Events this close (rounding, as in Eq. 38's singular instants) form one cluster."""
+
+_SHIFT = 1e-13
+"""``_clustered`` reads the support this far outside a cluster (>> _CLUSTER, << guard)."""
+
 _GAMMA_MAX = 1e90
 """Fast-path rows need ``|gamma|`` below this (so valid and invalid values never mix)."""
 
@@ -166,8 +172,9 @@ def as_gait_arrays(
 # ------------------------------------------------------------------ fast path
 def _fast_chunk(
     bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
-) -> tuple[FloatArray, BoolArray]:
-    """Margins of one chunk in column layout ``(n, c)``, and the rows where they are exact.
+) -> tuple[FloatArray, BoolArray, BoolArray]:
+    """Margins of one chunk in column layout ``(n, c)``, the rows where they are exact,
+    and the rows ``_clustered`` can take instead (events coincide to rounding).
 
     Rows outside the fast path (other sign patterns, huge values) may meet 0/0 or
     inf - inf on the way; their values are discarded, so floating-point warnings are off.
@@ -178,7 +185,7 @@ def _fast_chunk(
 
 def _fast_chunk_values(
     bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
-) -> tuple[FloatArray, BoolArray]:
+) -> tuple[FloatArray, BoolArray, BoolArray]:
     n, c = bt.shape
     guard = 4.0 * tol + 1e-12
     pairs = [(l_, r_) for l_ in range(0, n, 2) for r_ in range(1, n, 2)]
@@ -292,9 +299,44 @@ def _fast_chunk_values(
         reduce_pairs(i)
 
     np.abs(chk[m:], out=chk[m:])  # the first m rows (phase differences) are >= 0
-    ok &= chk.min(axis=0) > guard
+    apart = chk.min(axis=0) > guard
+    tight = ok & ~apart
+    if tol >= _CLUSTER and tight.any():  # singular rows: clusters of rounding width only
+        tight &= np.all((chk <= _CLUSTER) | (chk > guard), axis=0)
+    else:
+        tight[:] = False
+    ok &= apart
     np.putmask(best, best < _INVALID, -np.inf)
-    return best, ok
+    return best, ok, tight
+
+
+def _clustered(b: FloatArray, g: FloatArray, d: FloatArray, p: FloatArray) -> FloatArray:
+    """Fast-path rows (standard sides) of a singular gait: events either coincide to
+    ``_CLUSTER`` or are farther apart than the guard band. The single path skips the
+    rounding-width phases inside a cluster; here each touchdown's front margin and each
+    lift-off's rear margin read the support ``_SHIFT`` outside the cluster (inside the
+    neighbouring real phase), with the feet placed at the event itself."""
+    c, n = g.shape
+    lift = p + b
+    lift -= np.floor(lift)
+    tau = np.concatenate([p, lift], axis=1)  # (c, 2n): n touchdowns, n lift-offs
+    side = np.concatenate([np.full(n, -_SHIFT), np.full(n, _SHIFT)])[None, :, None]
+    us = tau[:, :, None] + side - p[:, None, :]  # (c, 2n, n): time since touchdown
+    us -= np.floor(us)
+    down = us <= b[:, None, :]
+    x = g[:, None, :] - (us - side)
+    sentinel = np.concatenate([np.full(n, -np.inf), np.full(n, np.inf)])[None, :, None]
+    xm = np.where(down, x, sentinel)
+    dl = d[:, 0::2, None]
+    dr = d[:, None, 1::2]
+    wl = dr / (dr - dl)  # (c, nl, nr): -delta_r / (delta_l - delta_r)
+    wr = 1.0 - wl
+    cross = wl[:, None] * xm[:, :, 0::2, None] + wr[:, None] * xm[:, :, None, 1::2]
+    cross = cross.reshape(c, 2 * n, -1)
+    front = cross[:, :n].max(axis=2).min(axis=1)
+    rear = -cross[:, n:].min(axis=2).max(axis=1)
+    result: FloatArray = np.minimum(front, rear)
+    return result
 
 
 # --------------------------------------------------------------- general path
@@ -377,6 +419,7 @@ def _min_longitudinal(
     bsz = g.shape[0]
     out = np.empty(bsz, dtype=np.float64)
     ok = np.zeros(bsz, dtype=bool)
+    tight = np.zeros(bsz, dtype=bool)
     fast = fast and bsz >= _FAST_MIN
     if validate and not fast:
         _validate(b, g, d, p)
@@ -386,7 +429,12 @@ def _min_longitudinal(
             cb, cg, cd, cp = (_columns(a, s, e) for a in (b, g, d, p))
             if validate and not _columns_ok(cb, cg, cd, cp):
                 _validate(b[s:e], g[s:e], d[s:e], p[s:e], s)
-            out[s:e], ok[s:e] = _fast_chunk(cb, cg, cd, cp, tol)
+            out[s:e], ok[s:e], tight[s:e] = _fast_chunk(cb, cg, cd, cp, tol)
+        rows = np.flatnonzero(tight)
+        for k in range(0, len(rows), _GENERAL_CHUNK):
+            r = rows[k : k + _GENERAL_CHUNK]
+            out[r] = _clustered(b[r], g[r], d[r], p[r])
+        ok |= tight
     if not ok.all():
         rest = np.flatnonzero(~ok)
         out[rest] = _general(b[rest], g[rest], d[rest], p[rest], tol)

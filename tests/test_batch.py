@@ -98,20 +98,15 @@ def test_fast_path_takes_ordinary_rows_and_leaves_singular_ones() -> None:
     rng = np.random.default_rng(7)
     b, g, d, p = random_batch(rng, 2000, 4, False)
     cb, cg, cd, cp = (np.ascontiguousarray(a.T) for a in (b, g, d, p))
-    _, ok = batch._fast_chunk(cb, cg, cd, cp, EVENT_TOL)
-    assert ok.mean() > 0.99
+    _, ok, tight = batch._fast_chunk(cb, cg, cd, cp, EVENT_TOL)
+    assert ok.mean() > 0.99 and not (ok & tight).any()
     s = eq38_batch(rng, 500)
-    cb, cg, cd, cp = (
-        np.ascontiguousarray(np.broadcast_to(a.reshape(500, -1), (500, 4)).T) for a in s
-    )
-    _, ok = batch._fast_chunk(
-        cb,
-        cg,
-        cd,
-        cp,
-        EVENT_TOL,
-    )
-    assert not ok.any()
+    full = (np.broadcast_to(a.reshape(500, -1), (500, 4)) for a in s)
+    cb, cg, cd, cp = (np.ascontiguousarray(a.T) for a in full)
+    _, ok, tight = batch._fast_chunk(cb, cg, cd, cp, EVENT_TOL)
+    assert not ok.any() and tight.all()  # Eq. 38: coincident events, taken by _clustered
+    _, ok, tight = batch._fast_chunk(cb, cg, cd, cp, 0.0)
+    assert not ok.any() and not tight.any()  # tol = 0: the single path skips no phase
 
 
 def test_eq38_family_batch() -> None:
@@ -120,6 +115,27 @@ def test_eq38_family_batch() -> None:
     m = batch_min_longitudinal_margin(b, g, d, p)
     assert np.all(np.abs(m - (b - 0.75)) <= 1e-12)
     both_paths(b, g, d, p)
+
+
+@pytest.mark.parametrize("n", [3, 4, 6, 8])
+def test_singular_rows_match_single_path(n: int) -> None:
+    """Touchdowns placed exactly at lift-offs (as the code computes them), several per
+    gait, some legs with beta = 1: the clustered fast path against the single path."""
+    rng = np.random.default_rng(50 + n)
+    b, g, d, p = random_batch(rng, 1200, n, False)
+    for _ in range(n):
+        i = rng.integers(0, n, len(g))
+        j = rng.integers(1, n, len(g))
+        rows = np.flatnonzero(i != j)
+        lift = (p[rows, i[rows]] + b[rows, i[rows]]) % 1.0
+        p[rows, j[rows]] = lift
+    p[p >= 1.0] = 0.0
+    arrays = batch._broadcast(b, g, d, p, True)
+    cols = [np.ascontiguousarray(a[:1200].T) for a in arrays]
+    _, _, tight = batch._fast_chunk(cols[0], cols[1], cols[2], cols[3], EVENT_TOL)
+    assert tight.mean() > 0.5
+    both_paths(b, g, d, p)
+    both_paths(b, g, d, p, 1e-6)
 
 
 def test_mixed_rows_match_single_path() -> None:
