@@ -82,7 +82,7 @@ def random_quadrupeds(size: int, seed: int = 0) -> tuple[FloatArray, ...]:
 
 
 def eq38_batch(size: int, seed: int = 1) -> tuple[FloatArray, ...]:
-    """The singular optimal crawls of Eq. 38 (coincident events: the general path)."""
+    """The singular optimal crawls of Eq. 38 (coincident events: the clustered path)."""
     rng = np.random.default_rng(seed)
     beta = rng.uniform(0.76, 0.99, size)
     a = beta * rng.uniform(0.5, 1.0, size)
@@ -170,7 +170,7 @@ def main() -> None:
     sing = eq38_batch(small)
     cpu, _ = best(lambda: batch_min_longitudinal_margin(*sing), args.repeat)
     rows.append(
-        ("batch, singular Eq. 38 (general path)", f"{small / cpu / 1e6:6.2f} M/s", "-", "-")
+        ("batch, singular Eq. 38 (clustered path)", f"{small / cpu / 1e6:6.2f} M/s", "-", "-")
     )
     sq = tuple(a[: small // 2] for a in quad)
     cpu, _ = best(lambda: batch_min_static_margin(*sq), args.repeat)

@@ -13,8 +13,11 @@ with ``creep_env.margins.min_longitudinal_margin`` to rounding (1e-12):
   times t1..t8 of Eq. 7-22, for any n). No sorting is needed: each leg's position at
   each event is ``(event - phi_j) mod 1`` from its touchdown, and a foot off the
   ground is pushed to a huge negative value instead of being masked.
-* **General path** (any sign pattern, feet on the axis, coincident or nearly
-  coincident events, as in the singular optimum of Eq. 38, and batches of fewer than
+* **Clustered path** (singular gaits such as the optimum of Eq. 38, standard sides):
+  events coincide to rounding (``_CLUSTER``) or are farther apart than the guard; the
+  same 2n candidates, with the support read just outside each cluster.
+* **General path** (any other sign pattern, feet on the axis, events nearly but not
+  quite coincident, ``tol`` below ``_CLUSTER``, and batches of fewer than
   ``_FAST_MIN`` rows): the single path's algorithm as array operations (phases
   between sorted events, support read at each phase's midpoint, phase minimum
   ``min(b, -a) - g / 2``).
@@ -310,33 +313,59 @@ def _fast_chunk_values(
     return best, ok, tight
 
 
-def _clustered(b: FloatArray, g: FloatArray, d: FloatArray, p: FloatArray) -> FloatArray:
-    """Fast-path rows (standard sides) of a singular gait: events either coincide to
-    ``_CLUSTER`` or are farther apart than the guard band. The single path skips the
-    rounding-width phases inside a cluster; here each touchdown's front margin and each
-    lift-off's rear margin read the support ``_SHIFT`` outside the cluster (inside the
-    neighbouring real phase), with the feet placed at the event itself."""
-    c, n = g.shape
-    lift = p + b
+def _clustered(bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray) -> FloatArray:
+    """Fast-path rows (standard sides, column layout ``(n, c)``) of a singular gait:
+    events either coincide to ``_CLUSTER`` or are farther apart than the guard band.
+
+    The single path skips the rounding-width phases inside a cluster; here each
+    touchdown's front margin and each lift-off's rear margin read the support ``_SHIFT``
+    outside the cluster (inside the neighbouring real phase), with the feet placed at
+    the event itself. A foot off the ground is pushed to a huge negative value."""
+    n, c = gt.shape
+    pairs = [(l_, r_) for l_ in range(0, n, 2) for r_ in range(1, n, 2)]
+    weights = []
+    for l_, r_ in pairs:
+        wl = dt[r_] / (dt[r_] - dt[l_])  # -delta_r / (delta_l - delta_r)
+        weights.append((wl, 1.0 - wl))
+    gb = gt - bt
+    lift = pt + bt
     lift -= np.floor(lift)
-    tau = np.concatenate([p, lift], axis=1)  # (c, 2n): n touchdowns, n lift-offs
-    side = np.concatenate([np.full(n, -_SHIFT), np.full(n, _SHIFT)])[None, :, None]
-    us = tau[:, :, None] + side - p[:, None, :]  # (c, 2n, n): time since touchdown
-    us -= np.floor(us)
-    down = us <= b[:, None, :]
-    x = g[:, None, :] - (us - side)
-    sentinel = np.concatenate([np.full(n, -np.inf), np.full(n, np.inf)])[None, :, None]
-    xm = np.where(down, x, sentinel)
-    dl = d[:, 0::2, None]
-    dr = d[:, None, 1::2]
-    wl = dr / (dr - dl)  # (c, nl, nr): -delta_r / (delta_l - delta_r)
-    wr = 1.0 - wl
-    cross = wl[:, None] * xm[:, :, 0::2, None] + wr[:, None] * xm[:, :, None, 1::2]
-    cross = cross.reshape(c, 2 * n, -1)
-    front = cross[:, :n].max(axis=2).min(axis=1)
-    rear = -cross[:, n:].min(axis=2).max(axis=1)
-    result: FloatArray = np.minimum(front, rear)
-    return result
+    best = np.full(c, np.inf)
+    us = np.empty(c)
+    tmp = np.empty(c)
+    t2 = np.empty(c)
+    cand = np.empty(c)
+    xm = np.empty((n, c))
+    events = [(pt[i], -_SHIFT, 1.0) for i in range(n)] + [(lift[i], _SHIFT, -1.0) for i in range(n)]
+    for tau, side, sign in events:
+        # sign = 1: x = gamma - u at tau (front, before); sign = -1: -x (rear, after).
+        ts = tau + side
+        for j in range(n):
+            np.subtract(ts, pt[j], out=us)
+            np.floor(us, out=tmp)
+            us -= tmp  # time since leg j's touchdown, read just outside the cluster
+            np.subtract(bt[j], us, out=us)  # s = beta_j - u >= 0: down
+            np.multiply(us, _BIG, out=tmp)
+            # x = gamma - (u - side) = gb + side + s; as -x for the rear margins.
+            if sign > 0:
+                np.minimum(us, tmp, out=tmp)
+                np.add(gb[j], tmp, out=xm[j])
+                xm[j] += side
+            else:
+                np.negative(us, out=us)
+                np.minimum(us, tmp, out=tmp)
+                np.subtract(tmp, gb[j], out=xm[j])
+                xm[j] -= side
+        for k, ((l_, r_), (wl, wr)) in enumerate(zip(pairs, weights, strict=True)):
+            out = cand if k == 0 else t2
+            np.multiply(wl, xm[l_], out=out)
+            np.multiply(wr, xm[r_], out=tmp)
+            out += tmp
+            if k:
+                np.maximum(cand, t2, out=cand)
+        np.minimum(best, cand, out=best)
+    np.putmask(best, best < _INVALID, -np.inf)
+    return best
 
 
 # --------------------------------------------------------------- general path
@@ -419,7 +448,6 @@ def _min_longitudinal(
     bsz = g.shape[0]
     out = np.empty(bsz, dtype=np.float64)
     ok = np.zeros(bsz, dtype=bool)
-    tight = np.zeros(bsz, dtype=bool)
     fast = fast and bsz >= _FAST_MIN
     if validate and not fast:
         _validate(b, g, d, p)
@@ -429,12 +457,12 @@ def _min_longitudinal(
             cb, cg, cd, cp = (_columns(a, s, e) for a in (b, g, d, p))
             if validate and not _columns_ok(cb, cg, cd, cp):
                 _validate(b[s:e], g[s:e], d[s:e], p[s:e], s)
-            out[s:e], ok[s:e], tight[s:e] = _fast_chunk(cb, cg, cd, cp, tol)
-        rows = np.flatnonzero(tight)
-        for k in range(0, len(rows), _GENERAL_CHUNK):
-            r = rows[k : k + _GENERAL_CHUNK]
-            out[r] = _clustered(b[r], g[r], d[r], p[r])
-        ok |= tight
+            out[s:e], ok[s:e], tight = _fast_chunk(cb, cg, cd, cp, tol)
+            if tight.any():
+                idx = np.flatnonzero(tight)
+                cols = (np.ascontiguousarray(a[:, idx]) for a in (cb, cg, cd, cp))
+                out[s + idx] = _clustered(*cols)
+                ok[s + idx] = True
     if not ok.all():
         rest = np.flatnonzero(~ok)
         out[rest] = _general(b[rest], g[rest], d[rest], p[rest], tol)
