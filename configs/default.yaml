@@ -21,6 +21,7 @@ ppo:
   gae_lambda: 0.0
   normalize_advantage: true
   log_std_init: -0.5
+  target_kl: 0.02
   net_arch: [64, 64]
 log:
   eval_every: 4096

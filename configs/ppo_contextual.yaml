@@ -18,6 +18,7 @@ ppo:
   gamma: 0.0
   gae_lambda: 0.0
   log_std_init: -0.5
+  target_kl: 0.02
 log:
   eval_every: 2048
   checkpoint_every: 16384

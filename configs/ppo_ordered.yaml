@@ -19,6 +19,8 @@ ppo:
   gae_lambda: 0.0
   normalize_advantage: true  # rewards are ~0.1 strides: normalised advantages set the scale
   log_std_init: -0.5         # std 0.61: log_std 0 (std 1) settles in the equal-gap corner
+  target_kl: 0.02            # stop an update's epochs early: without it, late updates can wreck
+                             # a converged policy (results/README.md)
   net_arch: [64, 64]
 log:
   eval_every: 2048

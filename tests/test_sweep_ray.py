@@ -12,9 +12,9 @@ import pytest
 pytest.importorskip("yaml")
 pytest.importorskip("ray")
 
-from agents.runs import is_finished  # noqa: E402
-from agents.sweep import SerialExecutor, expand, load_sweep, run_one, run_sweep  # noqa: E402
-from agents.sweep_ray import RayExecutor  # noqa: E402
+from agents.runs import is_finished
+from agents.sweep import SerialExecutor, expand, load_sweep, run_one, run_sweep
+from agents.sweep_ray import RayExecutor
 
 pytestmark = [pytest.mark.ray, pytest.mark.slow]
 
@@ -71,4 +71,3 @@ def test_ray_sweep_matches_one_by_one_and_resumes(tmp_path: Path) -> None:
     assert evaluations(tmp_path / "ray") == evaluations(tmp_path / "serial")
     assert (tmp_path / "ray" / "compare").is_dir()
     shutil.rmtree(tmp_path / "ray" / "compare")
-
