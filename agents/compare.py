@@ -8,7 +8,8 @@ deviation and worst over seeds), the env steps and the wall time at which the
 learning curve first met the success criterion (median and range over the seeds that
 did), and the sequences that failed runs settled in.
 
-Outputs in ``out``: ``compare.md``, ``compare.json``, ``margin_vs_beta.png`` (Table I's
+Outputs in ``out``: ``compare.md``, ``compare.json``, ``runs.csv`` (a row per run),
+``curves.csv`` (every learning-curve row), ``margin_vs_beta.png`` (Table I's
 six lines and every learned point) and ``learning_curves.png`` (worst margin / optimum
 against env steps: median over seeds and the range between the 25th and 75th
 percentiles, one panel per duty factor).
@@ -70,6 +71,17 @@ def _flat(d: dict[str, Any], prefix: str = "") -> dict[str, str]:
     return out
 
 
+def _relevant(key: str, algo: str) -> bool:
+    """Whether a config key can matter to a run of ``algo`` (the algorithm has a column)."""
+    if key in ("name", "algo"):
+        return False
+    if key.startswith("ppo."):
+        return algo == "ppo"
+    if key.startswith("baseline."):
+        return algo in ("random", "cma")
+    return True
+
+
 def assign_variants(runs: Sequence[RunRecord]) -> None:
     """Label runs of one config name by the keys whose values differ between them
     (``learning_rate=0.001``), so a hyperparameter grid gives one row per value."""
@@ -78,13 +90,19 @@ def assign_variants(runs: Sequence[RunRecord]) -> None:
         by_name[r.config["name"]].append(r)
     for rs in by_name.values():
         flats = [
-            {k: v for k, v in _flat(r.config).items() if not k.startswith(_NOT_A_VARIANT)}
+            {
+                k: v
+                for k, v in _flat(r.config).items()
+                if not k.startswith(_NOT_A_VARIANT) and _relevant(k, r.config["algo"])
+            }
             for r in rs
         ]
         keys = sorted({k for f in flats for k in f})
-        varying = [k for k in keys if len({f.get(k) for f in flats}) > 1]
+        varying = [k for k in keys if len({f[k] for f in flats if k in f}) > 1]
         for r, f in zip(rs, flats, strict=True):
-            r.variant = ",".join(f"{k.rsplit('.', 1)[-1]}={f.get(k)}" for k in varying)
+            r.variant = ",".join(
+                f"{k.rsplit('.', 1)[-1]}={f[k].strip(chr(34))}" for k in varying if k in f
+            )
 
 
 @dataclass
@@ -242,9 +260,13 @@ def markdown_table(summaries: Sequence[GroupSummary]) -> str:
     return head + "\n".join(rows) + "\n"
 
 
+_FLOOR = -0.25
+
+
 def _label(key: GroupKey) -> str:
-    name, variant, _algo, encoding, _ = key
-    return f"{name}{' ' + variant if variant else ''} ({encoding})"
+    name, variant, algo, encoding, _ = key
+    who = name if algo in name else f"{name}/{algo}"
+    return f"{who}{' ' + variant if variant else ''} ({encoding})"
 
 
 def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
@@ -276,7 +298,7 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
         jitter = (k - (len(keys) - 1) / 2) * 0.0012
         ax.scatter(
             [p["beta"] + jitter for p in pts],
-            [p["margin"] for p in pts],
+            [_FLOOR if p["margin"] is None else max(p["margin"], _FLOOR) for p in pts],
             s=14,
             marker=markers[k % len(markers)],
             alpha=0.6,
@@ -284,11 +306,15 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
             zorder=3,
         )
     ax.set_xlim(0.75, 1.0)
-    ax.set_ylim(-0.27, 0.27)
+    ax.set_ylim(_FLOOR - 0.02, 0.27)
     ax.axhline(0.0, color="0.8", lw=0.8)
     ax.set_xlabel("duty factor β")
     ax.set_ylabel("minimum longitudinal margin (strides)")
-    ax.set_title("Learned gaits against Table I (points: deterministic policy, every seed)")
+    ax.set_title(
+        "Learned gaits against Table I (deterministic policy, every seed)\n"
+        f"margins below {_FLOOR} (or -inf) are drawn at {_FLOOR}",
+        fontsize=10,
+    )
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -333,7 +359,7 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
                 alpha=0.2,
             )
         ax.axhline(0.99, color="k", lw=0.7, ls=":")
-        ax.set_ylim(-0.5, 1.05)
+        ax.set_ylim(-1.05, 1.05)
         ax.set_title(f"β = {beta}", fontsize=9)
         ax.set_xlabel("env steps")
         ax.set_ylabel("margin / (β − 3/4), worst β")
@@ -346,6 +372,50 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
     plt.close(fig)
 
 
+def _joined(xs: Sequence[float]) -> str:
+    return "/".join(f"{x:.6g}" for x in xs)
+
+
+def write_run_tables(runs: Sequence[RunRecord], out_dir: Path) -> None:
+    """``runs.csv`` (one row per run; ``phi`` and ``gamma`` of the gait at the first
+    evaluation beta) and ``curves.csv`` (every learning-curve row), the data behind the
+    table and the figures."""
+    import csv
+    import io
+
+    def table(header: list[str], rows: list[list[Any]]) -> str:
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(header)
+        w.writerows(rows)
+        return buf.getvalue()
+
+    head = ["name", "variant", "algo", "encoding", "beta", "seed"]
+    run_rows, curve_rows = [], []
+    for r in sorted(runs, key=lambda r: (r.group_key, int(r.config["seed"]))):
+        key = [*r.group_key[:1], r.variant, *r.group_key[2:], int(r.config["seed"])]
+        ev = r.evaluation
+        run_rows.append(
+            [*key, int(ev["success"]), ev["ratio_min"], "/".join(ev["sequences"]),
+             ev.get("steps_to_success"), ev.get("wall_to_success"), ev["env_steps"],
+             ev["wall_time"], _joined(ev["points"][0]["gait"]["phi"]),
+             _joined(ev["points"][0]["gait"]["gamma"]), str(r.run_dir)]
+        )  # fmt: skip
+        for row in r.curve:
+            curve_rows.append([*key, row["env_steps"], row["wall_time"], row["ratio_min"]])
+    atomic_write_text(
+        out_dir / "runs.csv",
+        table(
+            [*head, "success", "ratio_min", "sequences", "steps_to_success",
+             "wall_to_success", "env_steps", "wall_time", "phi", "gamma", "run_dir"],
+            run_rows,
+        ),
+    )  # fmt: skip
+    atomic_write_text(
+        out_dir / "curves.csv", table([*head, "env_steps", "wall_time", "ratio_min"], curve_rows)
+    )
+
+
 def compare_runs(
     paths: Sequence[str | Path], out: str | Path, *, figures: bool = True
 ) -> list[GroupSummary]:
@@ -356,7 +426,8 @@ def compare_runs(
             f"no finished runs under {', '.join(map(str, paths))} (a run is finished when "
             "its evaluation.json exists)"
         )
-    runs = [load_run(d) for d in dirs]
+    cwd = Path.cwd()
+    runs = [load_run(d.relative_to(cwd) if d.is_relative_to(cwd) else d) for d in dirs]
     summaries = summarise(runs)  # also labels the variants the figures use
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -369,6 +440,7 @@ def compare_runs(
     )
     atomic_write_text(out_dir / "compare.md", md)
     atomic_write_json(out_dir / "compare.json", {"groups": [s.to_dict() for s in summaries]})
+    write_run_tables(runs, out_dir)
     if figures:
         plot_margin_vs_beta(runs, out_dir / "margin_vs_beta.png")
         plot_learning_curves(runs, out_dir / "learning_curves.png")

@@ -176,3 +176,26 @@ def test_oracle_baseline_equals_table_i(tmp_path: Path) -> None:
         assert p["sequence"] == "1423" and p["gait_name"] == "crawl"
         assert p["margin"] == pytest.approx(table_i_margin("1423", p["beta"]), abs=1e-9)
         assert p["gap_table_i"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_compare_groups_seeds_and_splits_variants(tmp_path: Path) -> None:
+    cfg = tiny_config(tmp_path)
+    base = ["baseline", "random", "--config", str(cfg), "--quiet", "--set", "total_steps=300"]
+    for bsz in (50, 100):
+        for seed in (0, 1):
+            out = tmp_path / f"b{bsz}" / f"s{seed}"
+            extra = ["--set", f"baseline.batch_size={bsz}", "--seed", str(seed)]
+            assert main([*base, *extra, "--out", str(out)]) == 0
+    cmp_dir = tmp_path / "cmp"
+    assert main(["compare", str(tmp_path / "b50"), str(tmp_path / "b100"), "--out",
+                 str(cmp_dir), "--no-figures"]) == 0  # fmt: skip
+    groups = json.loads((cmp_dir / "compare.json").read_text())["groups"]
+    assert sorted(g["variant"] for g in groups) == ["batch_size=100", "batch_size=50"]
+    assert all(g["n_runs"] == 2 and g["seeds"] == [0, 1] for g in groups)
+    for g in groups:
+        runs = [evaluation(Path(d)) for d in g["run_dirs"]]
+        assert g["n_success"] == sum(r["success"] for r in runs)
+        assert g["ratio_min"] == min(r["ratio_min"] for r in runs)
+    rows = (cmp_dir / "runs.csv").read_text().splitlines()
+    assert len(rows) == 1 + 4 and rows[0].startswith("name,variant,algo")
+    assert not (cmp_dir / "margin_vs_beta.png").exists()

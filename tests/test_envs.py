@@ -143,6 +143,7 @@ def test_mujoco_id_check_env() -> None:
         ({"geometry": "default"}, "must be a LegGeometry"),
         ({"encoding": "raw", "snap_tol": -1e-6}, "snap_tol"),
         ({"full_info": 1}, "full_info must be a bool"),
+        ({"static_info": None}, "static_info must be a bool"),
     ],
 )
 def test_bad_keywords_raise_at_construction(kwargs: dict[str, Any], match: str) -> None:
@@ -210,8 +211,9 @@ def test_out_of_box_action_is_clipped(encoding: str) -> None:
     ],
     ids=str,
 )
-def test_reward_is_exact_margin_of_info_gait(kwargs: dict[str, Any]) -> None:
-    env = gym.make(ENV_ID, **kwargs)
+@pytest.mark.parametrize("static_info", [False, True])
+def test_reward_is_exact_margin_of_info_gait(kwargs: dict[str, Any], static_info: bool) -> None:
+    env = gym.make(ENV_ID, static_info=static_info, **kwargs)
     env.reset(seed=11)
     env.action_space.seed(11)
     n_floored = 0
@@ -230,8 +232,11 @@ def test_reward_is_exact_margin_of_info_gait(kwargs: dict[str, Any]) -> None:
         assert info["singular"] == gait.is_singular
         assert info["sequence"] == gait.sequence
         assert info["margin_longitudinal"] == (exact if math.isfinite(exact) else None)
-        static = min_static_margin(gait)
-        assert info["margin_static"] == (static if math.isfinite(static) else None)
+        if static_info:
+            static = min_static_margin(gait)
+            assert info["margin_static"] == (static if math.isfinite(static) else None)
+        else:  # not computed by default (the longitudinal reward does not need it)
+            assert info["margin_static"] is None
         if kwargs["encoding"] == "ordered":
             assert info["creeping"]
     if kwargs["beta_range"][0] < 0.75:

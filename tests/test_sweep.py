@@ -98,8 +98,11 @@ def test_two_runs_in_one_folder_is_an_error(tmp_path: Path) -> None:
         expand(load_sweep(bad))
 
 
-def test_pool_gives_the_same_runs_as_one_by_one(tmp_path: Path) -> None:
-    sweep = setup(tmp_path)
+@pytest.mark.parametrize(
+    "algo", ["random", pytest.param("ppo", marks=[pytest.mark.train, pytest.mark.slow])]
+)
+def test_pool_gives_the_same_runs_as_one_by_one(tmp_path: Path, algo: str) -> None:
+    sweep = setup(tmp_path, algo)
     results = run_sweep(sweep, LocalExecutor(2), log=lambda _: None, compare=False)
     assert sorted(r.status for r in results) == ["done"] * 4
     specs = expand(load_sweep(sweep))

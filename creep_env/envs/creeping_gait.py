@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, Literal, SupportsFloat
 
@@ -18,8 +19,8 @@ from creep_env.envs.encodings import (
     check_n_legs,
     make_encoding,
 )
-from creep_env.envs.fast import Evaluator
-from creep_env.gait import GaitFormula, gait_name
+from creep_env.envs.fast import Evaluator, OrderedEvaluator
+from creep_env.gait import GaitFormula, gait_name, sequence_string
 from creep_env.geometry import LegGeometry
 
 __all__ = ["CreepingGaitEnv", "GaitTask", "RewardKind"]
@@ -42,6 +43,20 @@ def _finite_float(name: str, value: Any) -> float:
     return f
 
 
+_isfinite = math.isfinite
+_SeqInfo = tuple[str, float | None, float | None]
+"""Per footfall sequence at one beta: ``(gait_name, table_i, sequence_optimum)``."""
+
+
+@functools.cache
+def _table_i_forms() -> dict[str, tuple[float, float]]:
+    """Table I as float ``(slope, intercept)`` pairs: ``slope * beta + intercept`` is
+    ``creep_env.paper.table_i_margin`` bit for bit, without its Fractions."""
+    from creep_env.paper import TABLE_I
+
+    return {seq: (float(f.slope), float(f.intercept)) for seq, f in TABLE_I.items()}
+
+
 def _json_float(x: float) -> float | None:
     """A plain float, or None for an infinite margin (JSON has no infinities)."""
     return float(x) if math.isfinite(x) else None
@@ -51,7 +66,8 @@ class GaitTask:
     """Everything the single and the vector environment share: validated settings, the
     encoding, the context distribution, optima (cached) and the reward of one gait.
 
-    The arguments are those of ``CreepingGaitEnv`` (see its Arguments table).
+    The arguments are those of ``CreepingGaitEnv`` (see its Arguments table), except
+    that ``static_info=None`` (the default here) follows ``full_info``.
     """
 
     def __init__(
@@ -67,6 +83,7 @@ class GaitTask:
         stride_length: float | None = None,
         snap_tol: float = DEFAULT_SNAP_TOL,
         full_info: bool = True,
+        static_info: bool | None = None,
     ) -> None:
         self.n_legs = check_n_legs(n_legs)
         if encoding not in ENCODINGS:
@@ -124,14 +141,27 @@ class GaitTask:
         if not isinstance(full_info, bool):
             raise ValueError(f"full_info must be a bool, got {full_info!r}")
         self.full_info = full_info
+        if static_info is None:
+            static_info = full_info
+        elif not isinstance(static_info, bool):
+            raise ValueError(f"static_info must be a bool, got {static_info!r}")
+        self.static_info = static_info
+        self.want_static = static_info or reward == "static"
+        """Whether each step computes the static margin (a convex hull per phase end)."""
         self.encoding_name = encoding
         self.encoding: Encoding = make_encoding(
             encoding, self.n_legs, self.geometry, snap_tol=snap_tol
         )
+        self._crawl_form = _table_i_forms()["1423"]
         self.closed_form = self.eq38_fits(hi)
         """Quadruped whose workspaces hold an Eq. 38 crawl at every beta of the task: the
         optimum is Table I's ``beta - 3/4`` (no LP)."""
         self._evaluator = Evaluator(self.encoding.delta)
+        self._ordered = (
+            OrderedEvaluator(self.encoding.delta) if encoding == "ordered" else None
+        )
+        self._order_seq: dict[tuple[int, ...], str] = {}
+        self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
         self._table_i: dict[tuple[str, float], float | None] = {}
         self._optimum: dict[float, float | None] = {}
         self._seq_optimum: dict[tuple[str, float], float | None] = {}
@@ -142,7 +172,13 @@ class GaitTask:
         float32 (inward) so that the float32 observation is the exact context."""
         if self.beta_range is None:
             return self.beta
-        return float(self.round_inward(np.array([rng.uniform(self.beta_low, self.beta_high)]))[0])
+        # round_inward on one number, without arrays (same float32 rounding and steps)
+        b32 = np.float32(rng.uniform(self.beta_low, self.beta_high))
+        if float(b32) < self.beta_low:
+            b32 = np.nextafter(b32, np.float32(np.inf))
+        if float(b32) > self.beta_high:
+            b32 = np.nextafter(b32, np.float32(-np.inf))
+        return float(b32)
 
     def sample_betas(self, rng: np.random.Generator, size: int) -> NDArray[np.float64]:
         """``size`` duty factors at once (vector environment)."""
@@ -199,6 +235,8 @@ class GaitTask:
         value: float | None
         if not self.creeping_threshold <= beta < 1.0:
             value = None
+        elif self.closed_form and beta <= self.beta_high:  # eq38_fits(beta_high) covers it
+            value = self._crawl_form[0] * beta + self._crawl_form[1]
         elif self.eq38_fits(beta):
             from creep_env.paper import table_i_margin
 
@@ -239,48 +277,121 @@ class GaitTask:
             return self._table_i[key]
         value: float | None = None
         if self.n_legs == 4 and 0.75 <= beta < 1.0:
-            from creep_env.paper import table_i_margin
+            form = _table_i_forms().get(sequence)
+            if form is None:
+                from creep_env.paper import table_i_margin
 
-            value = table_i_margin(sequence, beta)
+                value = table_i_margin(sequence, beta)  # raises: not a Table I sequence
+            else:
+                value = form[0] * beta + form[1]  # what table_i_margin computes
         if len(self._table_i) > 65536:
             self._table_i.clear()
         self._table_i[key] = value
         return value
 
     # --------------------------------------------------------------- reward
+    def evaluate_action(self, action: Any, beta: float) -> tuple[float, dict[str, Any]]:
+        """Reward and info of ``action`` at duty factor ``beta`` (the step path): clipped,
+        decoded and evaluated exactly as ``evaluate(beta, *encoding.decode(...))``.
+
+        For the ordered encoding without the static margin this runs
+        ``OrderedEvaluator`` (bit-identical to the general evaluator, a fraction of its
+        cost); otherwise the general one.
+        """
+        enc = self.encoding
+        acts = enc.clean(action)
+        ordered = self._ordered
+        if ordered is not None and not self.want_static:
+            gamma, phi, order, times = enc.decode_order(acts, beta)  # type: ignore[attr-defined]
+            res = ordered.evaluate(beta, gamma, phi, order, times)
+            if res is not None:
+                seq = self._order_seq.get(order)
+                if seq is None:
+                    seq = sequence_string([1, *(i + 1 for i in order)])
+                    if len(self._order_seq) > 65536:
+                        self._order_seq.clear()
+                    self._order_seq[order] = seq
+                return self._result(beta, gamma, phi, res[0], None, True, res[1], seq)
+        else:
+            gamma, phi = enc.decode_floats(acts, beta)
+        return self.evaluate(beta, gamma, enc.delta, phi)
+
     def evaluate(
         self, beta: float, gamma: list[float], delta: list[float], phi: list[float]
     ) -> tuple[float, dict[str, Any]]:
         """Reward and info of the regular gait ``(beta, gamma, delta, phi)`` (lists)."""
-        full = self.full_info
-        want_static = full or self.reward_kind == "static"
+        want_static = self.want_static
         fast = self._evaluator if delta == self._evaluator.delta else Evaluator(delta)
         m_long, m_static, creeping, singular, seq = fast(beta, gamma, phi, want_static)
+        return self._result(
+            beta, gamma, phi, m_long, m_static, creeping, singular, seq, list(delta)
+        )
+
+    def _episode_constants(
+        self, beta: float
+    ) -> tuple[float, float | None, float | None, dict[str, _SeqInfo]]:
+        """``(beta, optimum, L * optimum for the regret or None, per-sequence infos)`` of the
+        last duty factor seen (all episodes share one unless beta is drawn)."""
+        c = self._episode
+        if c is None or c[0] != beta:
+            optimum = self.optimum(beta) if self.full_info or self.closed_form else None
+            base = (
+                optimum * self.scale
+                if optimum is not None and self.reward_kind == "longitudinal"
+                else None
+            )
+            c = (beta, optimum, base, {})
+            self._episode = c
+        return c
+
+    def _result(
+        self,
+        beta: float,
+        gamma: list[float],
+        phi: list[float],
+        m_long: float,
+        m_static: float | None,
+        creeping: bool,
+        singular: bool,
+        seq: str,
+        delta: list[float] | None = None,
+    ) -> tuple[float, dict[str, Any]]:
         margin = m_static if self.reward_kind == "static" and m_static is not None else m_long
         floored = not margin >= self.margin_floor
         reward = (self.margin_floor if floored else margin) * self.scale
-        optimum = self.optimum(beta) if full or self.closed_form else None
-        regret = (
-            optimum * self.scale - reward
-            if optimum is not None and self.reward_kind == "longitudinal"
-            else None
-        )
-        n = self.n_legs
+        c = self._episode
+        if c is None or c[0] != beta:
+            c = self._episode_constants(beta)
+        _, optimum, regret_base, per_seq = c
+        s = per_seq.get(seq)
+        if s is None:
+            s = per_seq[seq] = (
+                gait_name(seq) if self.n_legs == 4 else seq,
+                self.table_i(seq, beta),
+                self.sequence_optimum(seq, beta) if self.full_info else None,
+            )
         info: dict[str, Any] = {
             "beta": beta,
-            "gait": {"beta": [beta] * n, "gamma": gamma, "delta": list(delta), "phi": phi},
+            "gait": {
+                "beta": [beta] * self.n_legs,
+                "gamma": gamma,
+                "delta": self.encoding.delta.copy() if delta is None else delta,
+                "phi": phi,
+            },
             "sequence": seq,
-            "gait_name": gait_name(seq) if n == 4 else seq,
+            "gait_name": s[0],
             "creeping": creeping,
             "singular": singular,
             "interference": False,
-            "margin_longitudinal": _json_float(m_long),
-            "margin_static": None if m_static is None else _json_float(m_static),
+            "margin_longitudinal": m_long if _isfinite(m_long) else None,
+            "margin_static": None
+            if m_static is None or not _isfinite(m_static)
+            else m_static,
             "floored": floored,
             "optimum": optimum,
-            "sequence_optimum": self.sequence_optimum(seq, beta) if full else None,
-            "table_i": self.table_i(seq, beta),
-            "regret": regret,
+            "sequence_optimum": s[2],
+            "table_i": s[1],
+            "regret": None if regret_base is None else regret_base - reward,
         }
         return reward, info
 
@@ -394,7 +505,8 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
       workspaces are checked to be disjoint at construction).
     * ``margin_longitudinal``: minimum longitudinal margin; None for ``-inf``.
     * ``margin_static``: minimum static margin (Def. 4); None for ``-inf`` or when not
-      computed (``full_info=False`` with the longitudinal reward).
+      computed: it is computed for ``reward="static"`` or with ``static_info=True``
+      (a convex hull per phase end costs ~30x the rest of the step).
     * ``floored``: the reward was floored (margin below ``margin_floor``, or ``-inf``).
     * ``optimum``: best longitudinal margin any creeping gait reaches at this beta in
       this geometry: ``beta - 3/4`` (Table I, Eq. 41) where an Eq. 38 crawl fits the
@@ -422,7 +534,8 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     | margin_floor | float | -1.0 | reward floor, strides (<= 0) |
     | stride_length | float \| None | None | stride lambda (e.g. m): reward = lambda * margin |
     | snap_tol | float | 1e-06 | raw encoding: snap tolerance, cycles (0: off) |
-    | full_info | bool | True | also margin_static and the oracle's optima |
+    | full_info | bool | True | also the oracle's optima (sequence_optimum; optimum off Table I) |
+    | static_info | bool | False | also margin_static with the longitudinal reward |
     | render_mode | str \| None | None | "rgb_array" or "ansi" |
 
     ``beta_range`` overrides ``beta``. The ordered encoding needs ``beta >= 1 - 1/n`` (3/4
@@ -432,7 +545,8 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Version History
 
-    * v0: initial version.
+    * v0: initial version; ``info["margin_static"]`` is None by default since
+      ``static_info`` was added (pass ``static_info=True`` for it).
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 1}  # noqa: RUF012
@@ -450,8 +564,11 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         stride_length: float | None = None,
         snap_tol: float = DEFAULT_SNAP_TOL,
         full_info: bool = True,
+        static_info: bool = False,
         render_mode: str | None = None,
     ) -> None:
+        if not isinstance(static_info, bool):
+            raise ValueError(f"static_info must be a bool, got {static_info!r}")
         self.task = GaitTask(
             beta=beta,
             beta_range=beta_range,
@@ -463,6 +580,7 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
             stride_length=stride_length,
             snap_tol=snap_tol,
             full_info=full_info,
+            static_info=static_info,
         )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -474,20 +592,28 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self.action_space = self.encoding.action_space
         self.observation_space: spaces.Box = self.task.observation_space()  # type: ignore[assignment]
         self._beta: float | None = None
+        self._obs = np.array([self.task.beta], dtype=np.float32)
+        """``[beta]`` of the current episode; ``reset`` and ``step`` return copies."""
         self._last: tuple[GaitFormula, dict[str, Any], float] | None = None
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[ObsArray, dict[str, Any]]:
         """Start an episode: draw (or set) the duty factor; observation ``[beta]``."""
-        super().reset(seed=seed)
+        if seed is not None:  # gym.Env.reset does nothing else
+            super().reset(seed=seed)
+        task = self.task
         if options and "beta" in options:
-            beta = self.task.check_beta(options["beta"])
+            beta = task.check_beta(options["beta"])
+        elif task.beta_range is None:
+            beta = task.beta
         else:
-            beta = self.task.sample_beta(self.np_random)
+            beta = task.sample_beta(self.np_random)
+        if beta != self._beta:
+            self._obs = np.array([beta], dtype=np.float32)
         self._beta = beta
         self._last = None
-        return np.array([beta], dtype=np.float32), {"beta": beta}
+        return self._obs.copy(), {"beta": beta}
 
     def step(
         self, action: NDArray[np.float32]
@@ -496,12 +622,11 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         beta = self._beta
         if beta is None:
             raise gym.error.ResetNeeded("call reset() before step()")
-        enc = self.encoding
-        gamma, phi = enc.decode_floats(enc.clean(action), beta)
-        reward, info = self.task.evaluate(beta, gamma, enc.delta, phi)
+        reward, info = self.task.evaluate_action(action, beta)
         if self.render_mode is not None:
-            self._last = (GaitFormula(beta, gamma, enc.delta, phi), info, reward)
-        return np.array([beta], dtype=np.float32), reward, True, False, info
+            g = info["gait"]
+            self._last = (GaitFormula(beta, g["gamma"], g["delta"], g["phi"]), info, reward)
+        return self._obs.copy(), reward, True, False, info
 
     def render(self) -> NDArray[np.uint8] | str | None:
         """``rgb_array``: support patterns, gait diagram and margin over the cycle of the

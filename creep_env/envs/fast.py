@@ -8,6 +8,11 @@ times, same midpoints, same cross-section sums), so the margin is bit-identical 
 and the flags follow ``GaitFormula.is_creeping`` / ``is_singular`` (same ``EVENT_TOL``
 grouping). Plain Python floats: for 4-6 legs this beats building a ``GaitFormula`` and
 calling the four functions separately by a factor of ~4 (tests check the agreement).
+
+``OrderedEvaluator`` is the default step path: the same margin and flags for the gaits
+of the ordered encoding, whose event order is known (creeping by construction, see
+``docs/oracle.md`` section 2), at a fraction of the cost; see its docstring for why
+the result is bit-identical to the general evaluator's.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ import math
 from creep_env.gait import EVENT_TOL, sequence_string
 from creep_env.margins import static_margin
 
-__all__ = ["Evaluator", "FastResult", "evaluate"]
+__all__ = ["Evaluator", "FastResult", "OrderedEvaluator", "evaluate"]
 
 FastResult = tuple[float, float | None, bool, bool, str]
 """``(min longitudinal margin, min static margin or None, creeping, singular, sequence)``."""
@@ -143,3 +148,195 @@ def evaluate(
     ``creep_env.margins.min_static_margin`` does (same points, same ``static_margin``).
     """
     return Evaluator(delta, tol)(beta, gamma, phi, static)
+
+
+ORDERED_MIN_SWING = 1e-6
+"""``OrderedEvaluator`` handles ``1 - beta >= ORDERED_MIN_SWING`` (swings far longer than
+``EVENT_TOL`` and than rounding errors); closer to beta = 1 the general evaluator runs."""
+
+
+class OrderedEvaluator:
+    """Minimum longitudinal margin and singular flag of a gait of the ordered encoding.
+
+    The ordered encoding's gaits are regular and creeping with touchdown gaps of at
+    least one swing time ``1 - beta`` (``creep_env.envs.encodings``), so the cyclic event
+    order is known (``docs/oracle.md`` section 2): leg 1 touches down at 0, then for
+    k = 1..n-1 leg ``s_k`` lifts off at ``L_k = (p_k + beta) mod 1`` and touches down at
+    ``p_k``, then leg 1 lifts off at ``beta``. Rounding can only swap a touchdown with the
+    next lift-off when they (nearly) coincide, so the sorted event times are
+    ``0, L_1, p_1, ...`` with each such pair in ``min``/``max`` order, and the swing
+    phase of ``s_k`` is ``[max(p_{k-1}, L_k), min(p_k, L_{k+1})]`` (``L_n = beta``; leg 1's
+    is ``[max(p_{n-1}, beta), 1]``).
+
+    Same result as ``Evaluator`` bit for bit, because it repeats the general
+    evaluator's arithmetic on the phases that can hold the minimum:
+
+    * each swing phase (one foot up) is evaluated at its midpoint ``t0 + g/2`` with the
+      feet at ``gamma - ((mid - phi) mod 1)`` and the value ``min(b, -a) - g/2``;
+    * a phase with all n feet down never holds the minimum: its pattern contains the
+      patterns of the swing phases on both sides, so its value exceeds theirs by at
+      least one swing time ``1 - beta`` (far above rounding);
+    * with Eq. 23's lateral positions every left-right edge crosses the axis at
+      ``x_l/2 + x_r/2``, and rounding is monotone, so the cross-section is
+      ``[min x_l/2 + min x_r/2, max x_l/2 + max x_r/2]``; with disjoint workspaces two
+      same-side feet on the ground are at least one swing time apart along x, so the
+      foremost foot down on a side is the lowest-numbered one and the rearmost the
+      highest-numbered (four feet per phase, no search);
+    * the gait is singular exactly when a touchdown and the next lift-off are within
+      ``tol`` (the only events that can group), and creeping always.
+
+    ``__call__`` returns None where these premises do not hold (``1 - beta <
+    ORDERED_MIN_SWING``); the caller then uses ``Evaluator``. Tests check the equality
+    on many thousands of random, singular and near-singular actions.
+    """
+
+    def __init__(self, delta: list[float], tol: float = EVENT_TOL) -> None:
+        n = len(delta)
+        h = delta[0]
+        if not (h > 0.0 and all(d == (h if i % 2 == 0 else -h) for i, d in enumerate(delta))):
+            raise ValueError("OrderedEvaluator needs Eq. 23's delta = (+h, -h, +h, -h, ...)")
+        self.n = n
+        self.tol = tol
+        left = list(range(0, n, 2))
+        right = list(range(1, n, 2))
+        ext: list[tuple[int, int, int, int]] = []
+        for up in range(n):
+            lf = [i for i in left if i != up]
+            rt = [i for i in right if i != up]
+            ext.append((lf[0], lf[-1], rt[0], rt[-1]))
+        self.extremes = ext
+        """Per leg index up: (front left, rear left, front right, rear right) indices of
+        the feet down during its swing."""
+        self.evaluate = self._quadruped if n == 4 else self._any
+        """``__call__`` for this number of legs (the quadruped's is unrolled)."""
+
+    def __call__(
+        self,
+        beta: float,
+        gamma: list[float],
+        phi: list[float],
+        order: tuple[int, ...] | list[int],
+        times: list[float],
+    ) -> tuple[float, bool] | None:
+        """``(min longitudinal margin, singular)`` of the ordered-encoding gait with leg
+        indices ``order`` (legs 2..n in touchdown order, 0-based) touching down at
+        ``times[1:]`` (``times[0] = 0``, leg 1), or None (see the class)."""
+        return self.evaluate(beta, gamma, phi, order, times)
+
+    def _any(
+        self,
+        beta: float,
+        gamma: list[float],
+        phi: list[float],
+        order: tuple[int, ...] | list[int],
+        times: list[float],
+    ) -> tuple[float, bool] | None:
+        if 1.0 - beta < ORDERED_MIN_SWING:
+            return None
+        n = self.n
+        tol = self.tol
+        ext = self.extremes
+        best = math.inf
+        singular = False
+        prev_end = 0.0  # end of the previous swing phase (leg 1's, at 1 = 0)
+        lift = (times[1] + beta) % 1.0
+        for k in range(1, n + 1):
+            if k < n:
+                up = order[k - 1]
+                p_prev = times[k - 1]
+                t0 = lift if lift > p_prev else p_prev
+                p_k = times[k]
+                lift = (times[k + 1] + beta) % 1.0 if k + 1 < n else beta
+                t1 = lift if lift < p_k else p_k
+            else:
+                up = 0
+                p_prev = times[n - 1]
+                t0 = beta if beta > p_prev else p_prev
+                t1 = 1.0
+            if t0 - prev_end <= tol:
+                singular = True
+            prev_end = t1
+            g = t1 - t0
+            hg = 0.5 * g
+            mid = t0 + hg
+            fl, rl, fr, rr = ext[up]
+            u = mid - phi[fl]
+            x_fl = gamma[fl] - (u if u >= 0.0 else u + 1.0)
+            u = mid - phi[fr]
+            x_fr = gamma[fr] - (u if u >= 0.0 else u + 1.0)
+            u = mid - phi[rl]
+            x_rl = gamma[rl] - (u if u >= 0.0 else u + 1.0)
+            u = mid - phi[rr]
+            x_rr = gamma[rr] - (u if u >= 0.0 else u + 1.0)
+            b = 0.5 * x_fl + 0.5 * x_fr
+            na = -(0.5 * x_rl + 0.5 * x_rr)
+            value = (na if na < b else b) - hg
+            if value < best:
+                best = value
+        return best, singular
+
+    def _quadruped(
+        self,
+        beta: float,
+        gamma: list[float],
+        phi: list[float],
+        order: tuple[int, ...] | list[int],
+        times: list[float],
+    ) -> tuple[float, bool] | None:
+        """``_any`` unrolled for n = 4 (legs 0, 2 left; 1, 3 right), same arithmetic."""
+        if 1.0 - beta < ORDERED_MIN_SWING:
+            return None
+        tol = self.tol
+        g0, g1, g2, g3 = gamma
+        _, f1, f2, f3 = phi
+        _, p1, p2, p3 = times
+        l1 = (p1 + beta) % 1.0
+        l2 = (p2 + beta) % 1.0
+        l3 = (p3 + beta) % 1.0
+        # swing phases [start, end] of the legs at touchdown positions 1, 2, 3 and leg 1
+        e1 = l2 if l2 < p1 else p1
+        s2 = l2 if l2 > p1 else p1
+        e2 = l3 if l3 < p2 else p2
+        s3 = l3 if l3 > p2 else p2
+        e3 = beta if beta < p3 else p3
+        s4 = beta if beta > p3 else p3
+        singular = l1 <= tol or s2 - e1 <= tol or s3 - e2 <= tol or s4 - e3 <= tol
+        best = math.inf
+        o1, o2, o3 = order
+        for up, t0, t1 in ((o1, l1, e1), (o2, s2, e2), (o3, s3, e3), (0, s4, 1.0)):
+            hg = 0.5 * (t1 - t0)
+            mid = t0 + hg
+            # u = (mid - phi) mod 1: mid - phi if the leg was placed before mid, else + 1
+            if up == 0:  # every other leg was placed before mid
+                x1 = g1 - (mid - f1)
+                x2 = g2 - (mid - f2)
+                x3 = g3 - (mid - f3)
+                b = 0.5 * x2 + 0.5 * x1
+                na = -(0.5 * x2 + 0.5 * x3)
+            else:
+                x0 = g0 - mid  # leg 1, placed at 0
+                if up == 1:
+                    u = mid - f2
+                    x2 = g2 - (u if u >= 0.0 else u + 1.0)
+                    u = mid - f3
+                    x3 = g3 - (u if u >= 0.0 else u + 1.0)
+                    b = 0.5 * x0 + 0.5 * x3
+                    na = -(0.5 * x2 + 0.5 * x3)
+                elif up == 2:
+                    u = mid - f1
+                    x1 = g1 - (u if u >= 0.0 else u + 1.0)
+                    u = mid - f3
+                    x3 = g3 - (u if u >= 0.0 else u + 1.0)
+                    b = 0.5 * x0 + 0.5 * x1
+                    na = -(0.5 * x0 + 0.5 * x3)
+                else:
+                    u = mid - f1
+                    x1 = g1 - (u if u >= 0.0 else u + 1.0)
+                    u = mid - f2
+                    x2 = g2 - (u if u >= 0.0 else u + 1.0)
+                    b = 0.5 * x0 + 0.5 * x1
+                    na = -(0.5 * x2 + 0.5 * x1)
+            value = (na if na < b else b) - hg
+            if value < best:
+                best = value
+        return best, singular
