@@ -133,7 +133,9 @@ class LogConfig:
     """What a run writes while it learns."""
 
     eval_every: int = _f(4096, "Env steps between learning-curve evaluations.", ge=1)
-    checkpoint_every: int = _f(32768, "Env steps between checkpoints (0: none; model.zip is saved at the end).", ge=0)
+    checkpoint_every: int = _f(
+        32768, "Env steps between checkpoints (0: none; model.zip is saved at the end).", ge=0
+    )
     tensorboard: bool = _f(True, "Write TensorBoard logs under tb/.")
 
 

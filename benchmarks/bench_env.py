@@ -2,9 +2,12 @@
 vector environment vs ``SyncVectorEnv`` of the same environment.
 
 Run ``python benchmarks/bench_env.py`` (add ``--quick`` for a shorter run). It prints
-the measured numbers, the goals and pass/fail. Timings are the best of several repeats
-(``timeit`` style: the least disturbed run) on whatever machine runs it; they are not
-part of the test suite.
+the measured numbers, the goals and pass/fail; they are not part of the test suite.
+
+Single-environment timings are taken in interleaved rounds: every round times each
+case (CartPole included) once, as the best of three short runs (``timeit`` style), so
+a change of machine load hits all cases of a round alike. The table shows the median
+over rounds of each case's time and of its ratio to the same round's CartPole step.
 
 Goals (issue 3):
 
@@ -35,8 +38,20 @@ def best_time(fn: Callable[[], Any], number: int, repeat: int) -> float:
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
-def single_episode(number: int, repeat: int, **kwargs: Any) -> float:
-    """Seconds per episode (reset + step) through ``gym.make``."""
+def interleaved(
+    cases: dict[str, tuple[Callable[[], Any], int]], rounds: int
+) -> dict[str, list[float]]:
+    """Seconds per call of every case, one value per round; each round times every case
+    once (best of three runs of ``number`` calls), in the order given."""
+    out: dict[str, list[float]] = {name: [] for name in cases}
+    for _ in range(rounds):
+        for name, (fn, number) in cases.items():
+            out[name].append(best_time(fn, number, 3))
+    return out
+
+
+def episode_fn(**kwargs: Any) -> Callable[[], None]:
+    """One episode (reset + step) through ``gym.make``, cycling through 256 actions."""
     env = gym.make(ENV_ID, **kwargs)
     env.reset(seed=0)
     env.action_space.seed(0)
@@ -47,7 +62,12 @@ def single_episode(number: int, repeat: int, **kwargs: Any) -> float:
         env.reset()
         env.step(actions[next(it) % 256])
 
-    return best_time(episode, number, repeat)
+    return episode
+
+
+def single_episode(number: int, repeat: int, **kwargs: Any) -> float:
+    """Seconds per episode (reset + step) through ``gym.make``."""
+    return best_time(episode_fn(**kwargs), number, repeat)
 
 
 class _NullEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -66,8 +86,8 @@ class _NullEnv(gym.Env[np.ndarray, np.ndarray]):
         return np.array([0.9], np.float32), 0.0, True, False, {"beta": 0.9}
 
 
-def null_episode(number: int, repeat: int) -> float:
-    """Seconds per reset + step of ``_NullEnv`` through ``gym.make`` (the floor)."""
+def null_fn() -> Callable[[], None]:
+    """Reset + step of ``_NullEnv`` through ``gym.make`` (the floor)."""
     if "bench/Null-v0" not in gym.registry:
         gym.register("bench/Null-v0", entry_point=_NullEnv, max_episode_steps=None)
     env = gym.make("bench/Null-v0")
@@ -78,11 +98,16 @@ def null_episode(number: int, repeat: int) -> float:
         env.reset()
         env.step(action)
 
-    return best_time(episode, number, repeat)
+    return episode
 
 
-def cartpole_step(number: int, repeat: int) -> float:
-    """Seconds per ``CartPole-v1`` step through ``gym.make`` (resets when done)."""
+def null_episode(number: int, repeat: int) -> float:
+    """Seconds per reset + step of ``_NullEnv`` through ``gym.make`` (the floor)."""
+    return best_time(null_fn(), number, repeat)
+
+
+def cartpole_fn() -> Callable[[], None]:
+    """One ``CartPole-v1`` step through ``gym.make`` (resets when done)."""
     env = gym.make("CartPole-v1")
     env.reset(seed=0)
     rng = np.random.default_rng(0)
@@ -94,7 +119,12 @@ def cartpole_step(number: int, repeat: int) -> float:
         if terminated or truncated:
             env.reset()
 
-    return best_time(step, number, repeat)
+    return step
+
+
+def cartpole_step(number: int, repeat: int) -> float:
+    """Seconds per ``CartPole-v1`` step through ``gym.make`` (resets when done)."""
+    return best_time(cartpole_fn(), number, repeat)
 
 
 def vector_steps(mode: str, num_envs: int, steps: int, repeat: int, **kwargs: Any) -> float:
@@ -116,29 +146,50 @@ def vector_steps(mode: str, num_envs: int, steps: int, repeat: int, **kwargs: An
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmarks and print the table; exit status 0 (it reports, never fails)."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    parser.add_argument("--quick", action="store_true", help="fewer rounds")
     parser.add_argument("--num-envs", type=int, default=1024)
+    parser.add_argument("--rounds", type=int, default=None, help="interleaved rounds")
     args = parser.parse_args(argv)
-    number, repeat = (2000, 3) if args.quick else (10000, 7)
+    number = 2000 if args.quick else 10000
+    rounds = args.rounds or (3 if args.quick else 9)
+    repeat = 3 if args.quick else 7
     n = args.num_envs
 
     versions = f"creep_env {creep_env.__version__}, gymnasium {gym.__version__}"
     print(f"{versions}, numpy {np.__version__}, Python {platform.python_version()}")
-    cart = cartpole_step(number, repeat)
-    null = null_episode(number, repeat)
-    ours = {
-        "default (full_info=True)": single_episode(number // 4, repeat),
-        "full_info=False": single_episode(number, repeat, full_info=False),
-        "raw, full_info=False": single_episode(number, repeat, encoding="raw", full_info=False),
+    slow = max(20, number // 40)
+    cases: dict[str, tuple[Callable[[], Any], int]] = {
+        "cartpole": (cartpole_fn(), number),
+        "null": (null_fn(), number),
+        "default": (episode_fn(), number),
+        "full_info=False": (episode_fn(full_info=False), number),
+        "beta_range=(0.76, 0.99), lean": (
+            episode_fn(beta_range=(0.76, 0.99), full_info=False),
+            number,
+        ),
+        "raw, full_info=False": (episode_fn(encoding="raw", full_info=False), number // 10),
+        "static_info=True": (episode_fn(static_info=True), slow),
     }
+    times = interleaved(cases, rounds)
+    cart = times["cartpole"]
+
+    def med(xs: list[float]) -> float:
+        return float(np.median(xs))
+
     print()
-    print("single environment through gym.make (goal: episode / CartPole step <= 1.0)")
-    print(f"  CartPole-v1 step                      {cart * 1e6:8.1f} us")
-    print(f"  episode of an env doing nothing       {null * 1e6:8.1f} us   (floor: wrappers)")
-    for name, t in ours.items():
-        ratio = t / cart
+    print(f"single environment through gym.make, median of {rounds} interleaved rounds "
+          "(goal: episode / CartPole step <= 1.0)")  # fmt: skip
+    print(f"  CartPole-v1 step                      {med(cart) * 1e6:8.2f} us")
+    null = times["null"]
+    null_ratio = med([a / c for a, c in zip(null, cart, strict=True)])
+    print(f"  episode of an env doing nothing       {med(null) * 1e6:8.2f} us   "
+          f"ratio {null_ratio:5.2f}  (floor: wrappers)")  # fmt: skip
+    for name, ts in times.items():
+        if name in ("cartpole", "null"):
+            continue
+        ratio = med([t / c for t, c in zip(ts, cart, strict=True)])
         verdict = "PASS" if ratio <= 1.0 else "FAIL"
-        print(f"  episode, {name:<28} {t * 1e6:8.1f} us   ratio {ratio:5.2f}  {verdict}")
+        print(f"  episode, {name:<28} {med(ts) * 1e6:8.2f} us   ratio {ratio:5.2f}  {verdict}")
 
     kw: dict[str, Any] = {"full_info": False}
     sync_steps = max(2, 20 if not args.quick else 5)

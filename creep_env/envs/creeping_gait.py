@@ -15,6 +15,7 @@ from creep_env.envs.encodings import (
     DEFAULT_SNAP_TOL,
     ENCODINGS,
     Encoding,
+    OrderedEncoding,
     check_geometry,
     check_n_legs,
     make_encoding,
@@ -156,10 +157,10 @@ class GaitTask:
         self.closed_form = self.eq38_fits(hi)
         """Quadruped whose workspaces hold an Eq. 38 crawl at every beta of the task: the
         optimum is Table I's ``beta - 3/4`` (no LP)."""
+        self._static_reward = reward == "static"
+        self._delta = self.encoding.delta
         self._evaluator = Evaluator(self.encoding.delta)
-        self._ordered = (
-            OrderedEvaluator(self.encoding.delta) if encoding == "ordered" else None
-        )
+        self._ordered = OrderedEvaluator(self.encoding.delta) if encoding == "ordered" else None
         self._order_seq: dict[tuple[int, ...], str] = {}
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
         self._table_i: dict[tuple[str, float], float | None] = {}
@@ -301,19 +302,30 @@ class GaitTask:
         enc = self.encoding
         acts = enc.clean(action)
         ordered = self._ordered
-        if ordered is not None and not self.want_static:
-            gamma, phi, order, times = enc.decode_order(acts, beta)  # type: ignore[attr-defined]
-            res = ordered.evaluate(beta, gamma, phi, order, times)
-            if res is not None:
-                seq = self._order_seq.get(order)
-                if seq is None:
-                    seq = sequence_string([1, *(i + 1 for i in order)])
-                    if len(self._order_seq) > 65536:
-                        self._order_seq.clear()
-                    self._order_seq[order] = seq
-                return self._result(beta, gamma, phi, res[0], None, True, res[1], seq)
-        else:
-            gamma, phi = enc.decode_floats(acts, beta)
+        if ordered is not None and isinstance(enc, OrderedEncoding) and not self.want_static:
+            c = enc._consts
+            if c is None or c[0] != beta:
+                c = enc.beta_constants(beta)
+            if self.n_legs == 4:
+                res = ordered.quadruped_step(acts, c)
+                if res is None:
+                    gamma, phi = enc.decode_floats(acts, beta)
+                    return self.evaluate(beta, gamma, enc.delta, phi)
+                gamma, phi, order, m_long, singular = res
+            else:
+                gamma, phi, order, times = enc.decode_order(acts, beta)
+                res2 = ordered(beta, gamma, phi, order, times)
+                if res2 is None:
+                    return self.evaluate(beta, gamma, enc.delta, phi)
+                m_long, singular = res2
+            seq = self._order_seq.get(order)
+            if seq is None:
+                seq = sequence_string([1, *(i + 1 for i in order)])
+                if len(self._order_seq) > 65536:
+                    self._order_seq.clear()
+                self._order_seq[order] = seq
+            return self._result(beta, gamma, phi, m_long, None, True, singular, seq)
+        gamma, phi = enc.decode_floats(acts, beta)
         return self.evaluate(beta, gamma, enc.delta, phi)
 
     def evaluate(
@@ -334,7 +346,17 @@ class GaitTask:
         last duty factor seen (all episodes share one unless beta is drawn)."""
         c = self._episode
         if c is None or c[0] != beta:
-            optimum = self.optimum(beta) if self.full_info or self.closed_form else None
+            optimum: float | None
+            if (
+                self.closed_form
+                and self.creeping_threshold <= beta < 1.0
+                and beta <= self.beta_high
+            ):
+                optimum = self._crawl_form[0] * beta + self._crawl_form[1]  # = optimum(beta)
+            elif self.full_info or self.closed_form:
+                optimum = self.optimum(beta)
+            else:
+                optimum = None
             base = (
                 optimum * self.scale
                 if optimum is not None and self.reward_kind == "longitudinal"
@@ -356,18 +378,23 @@ class GaitTask:
         seq: str,
         delta: list[float] | None = None,
     ) -> tuple[float, dict[str, Any]]:
-        margin = m_static if self.reward_kind == "static" and m_static is not None else m_long
-        floored = not margin >= self.margin_floor
-        reward = (self.margin_floor if floored else margin) * self.scale
+        margin = m_static if self._static_reward and m_static is not None else m_long
+        floor = self.margin_floor
+        floored = not margin >= floor
+        reward = (floor if floored else margin) * self.scale
         c = self._episode
         if c is None or c[0] != beta:
             c = self._episode_constants(beta)
         _, optimum, regret_base, per_seq = c
         s = per_seq.get(seq)
         if s is None:
+            form = _table_i_forms().get(seq) if self.n_legs == 4 else None
             s = per_seq[seq] = (
                 gait_name(seq) if self.n_legs == 4 else seq,
-                self.table_i(seq, beta),
+                # = table_i(seq, beta), without its cache (drawn betas rarely repeat)
+                form[0] * beta + form[1]
+                if form is not None and 0.75 <= beta < 1.0
+                else self.table_i(seq, beta),
                 self.sequence_optimum(seq, beta) if self.full_info else None,
             )
         info: dict[str, Any] = {
@@ -375,7 +402,7 @@ class GaitTask:
             "gait": {
                 "beta": [beta] * self.n_legs,
                 "gamma": gamma,
-                "delta": self.encoding.delta.copy() if delta is None else delta,
+                "delta": self._delta.copy() if delta is None else delta,
                 "phi": phi,
             },
             "sequence": seq,
@@ -384,9 +411,7 @@ class GaitTask:
             "singular": singular,
             "interference": False,
             "margin_longitudinal": m_long if _isfinite(m_long) else None,
-            "margin_static": None
-            if m_static is None or not _isfinite(m_static)
-            else m_static,
+            "margin_static": None if m_static is None or not _isfinite(m_static) else m_static,
             "floored": floored,
             "optimum": optimum,
             "sequence_optimum": s[2],

@@ -148,7 +148,6 @@ class Encoding(ABC):
         self._lo_arr = np.array(self._lo, dtype=np.float64)
         self._span_arr = np.array(self._span, dtype=np.float64)
         self._delta_arr = np.array(self.delta, dtype=np.float64)
-        self._shape = (self.dim,)
         self._consts: tuple[float, float, float, list[float], list[float]] | None = None
 
     @abstractmethod
@@ -165,23 +164,23 @@ class Encoding(ABC):
         Raises:
             ValueError: wrong size, or a non-finite entry.
         """
-        if (
-            type(action) is np.ndarray
-            and action.shape == self._shape
-            and action.dtype.kind == "f"
-        ):  # the usual case: a float array of the right shape
-            vals: list[float] = action.tolist()
-            if _isfinite(sum(vals)):  # a finite sum: every entry is finite
-                if min(vals) >= -1.0 and max(vals) <= 1.0:
-                    return vals
+        if type(action) is np.ndarray:
+            vals = action.tolist()
+            # the usual case, a 1-D float array; a finite sum means finite entries
+            if (
+                type(vals) is list
+                and len(vals) == self.dim
+                and type(vals[0]) is float
+                and _isfinite(sum(vals))
+            ):
                 return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in vals]
         else:
-            vals = action.tolist() if isinstance(action, np.ndarray) else list(action)
-            if len(vals) != self.dim or (vals and isinstance(vals[0], list)):
-                raise ValueError(
-                    f"action must have shape ({self.dim},), got {np.shape(action)} "
-                    f"({self.name} encoding, {self.n_legs} legs)"
-                )
+            vals = list(action)
+        if type(vals) is not list or len(vals) != self.dim or (vals and isinstance(vals[0], list)):
+            raise ValueError(
+                f"action must have shape ({self.dim},), got {np.shape(action)} "
+                f"({self.name} encoding, {self.n_legs} legs)"
+            )
         out: list[float] = []
         for v in vals:
             f = float(v)
@@ -299,7 +298,7 @@ class OrderedEncoding(Encoding):
         gamma, phi, _, _ = self.decode_order(acts, beta)
         return gamma, phi
 
-    def _beta_constants(self, beta: float) -> tuple[float, float, float, list[float], list[float]]:
+    def beta_constants(self, beta: float) -> tuple[float, float, float, list[float], list[float]]:
         """``(beta, 1 - beta, 1 - n (1 - beta), lo_i + beta, span_i - beta)``, cached for the
         last beta (the single environment's episodes usually share one)."""
         c = self._consts
@@ -320,58 +319,14 @@ class OrderedEncoding(Encoding):
     ) -> tuple[list[float], list[float], tuple[int, ...], list[float]]:
         """``(gamma, phi, order, times)`` from a cleaned action: ``order`` holds the leg
         indices (0-based) of legs 2..n in touchdown order and ``times`` their touchdown
-        times after leg 1's (``times[0] = 0``). The single step path (``decode_floats`` is
-        its first two entries)."""
+        times after leg 1's (``times[0] = 0``); ``decode_floats`` is its first two
+        entries. (The quadruped's step runs ``fast.OrderedEvaluator.quadruped_step``,
+        the same arithmetic unrolled.)"""
         n = self.n_legs
         c = self._consts
         if c is None or c[0] != beta:
-            c = self._beta_constants(beta)
+            c = self.beta_constants(beta)
         _, air, free, lo_beta, span_beta = c
-        if n == 4:  # the quadruped: a sorting network, ties to the lower leg
-            k2, k3, k4 = acts[0], acts[1], acts[2]
-            if k2 <= k3:
-                if k3 <= k4:
-                    order: tuple[int, ...] = (1, 2, 3)
-                elif k2 <= k4:
-                    order = (1, 3, 2)
-                else:
-                    order = (3, 1, 2)
-            elif k2 <= k4:
-                order = (2, 1, 3)
-            elif k3 <= k4:
-                order = (2, 3, 1)
-            else:
-                order = (3, 2, 1)
-            r0 = (acts[3] + 1.0) * 0.5
-            r1 = (acts[4] + 1.0) * 0.5
-            r2 = (acts[5] + 1.0) * 0.5
-            total = r0 + r1 + r2 + (acts[6] + 1.0) * 0.5
-            if total == 0.0:
-                r0 = r1 = r2 = 0.25
-            else:
-                r0 /= total
-                r1 /= total
-                r2 /= total
-            t1 = air + r0 * free
-            t2 = t1 + (air + r1 * free)
-            t3 = t2 + (air + r2 * free)
-            times = [
-                0.0,
-                t1 if t1 < 1.0 else _BELOW_ONE,
-                t2 if t2 < 1.0 else _BELOW_ONE,
-                t3 if t3 < 1.0 else _BELOW_ONE,
-            ]
-            phi = [0.0, 0.0, 0.0, 0.0]
-            phi[order[0]] = times[1]
-            phi[order[1]] = times[2]
-            phi[order[2]] = times[3]
-            gamma = [
-                lo_beta[0] + span_beta[0] * ((acts[7] + 1.0) * 0.5),
-                lo_beta[1] + span_beta[1] * ((acts[8] + 1.0) * 0.5),
-                lo_beta[2] + span_beta[2] * ((acts[9] + 1.0) * 0.5),
-                lo_beta[3] + span_beta[3] * ((acts[10] + 1.0) * 0.5),
-            ]
-            return gamma, phi, order, times
         order = tuple(i for _, i in sorted(zip(acts[: n - 1], range(1, n), strict=True)))
         raw = [(a + 1.0) * 0.5 for a in acts[n - 1 : 2 * n - 1]]
         total = 0.0

@@ -207,8 +207,6 @@ class OrderedEvaluator:
         self.extremes = ext
         """Per leg index up: (front left, rear left, front right, rear right) indices of
         the feet down during its swing."""
-        self.evaluate = self._quadruped if n == 4 else self._any
-        """``__call__`` for this number of legs (the quadruped's is unrolled)."""
 
     def __call__(
         self,
@@ -221,16 +219,6 @@ class OrderedEvaluator:
         """``(min longitudinal margin, singular)`` of the ordered-encoding gait with leg
         indices ``order`` (legs 2..n in touchdown order, 0-based) touching down at
         ``times[1:]`` (``times[0] = 0``, leg 1), or None (see the class)."""
-        return self.evaluate(beta, gamma, phi, order, times)
-
-    def _any(
-        self,
-        beta: float,
-        gamma: list[float],
-        phi: list[float],
-        order: tuple[int, ...] | list[int],
-        times: list[float],
-    ) -> tuple[float, bool] | None:
         if 1.0 - beta < ORDERED_MIN_SWING:
             return None
         n = self.n
@@ -275,21 +263,64 @@ class OrderedEvaluator:
                 best = value
         return best, singular
 
-    def _quadruped(
-        self,
-        beta: float,
-        gamma: list[float],
-        phi: list[float],
-        order: tuple[int, ...] | list[int],
-        times: list[float],
-    ) -> tuple[float, bool] | None:
-        """``_any`` unrolled for n = 4 (legs 0, 2 left; 1, 3 right), same arithmetic."""
+    def quadruped_step(
+        self, acts: list[float], constants: tuple[float, float, float, list[float], list[float]]
+    ) -> tuple[list[float], list[float], tuple[int, ...], float, bool] | None:
+        """``OrderedEncoding.decode_order`` followed by ``evaluate`` for n = 4, unrolled
+        into one function (the default step path; same arithmetic in the same order).
+
+        Args:
+            acts: a cleaned action of the ordered encoding (11 floats in [-1, 1]).
+            constants: ``OrderedEncoding.beta_constants(beta)``.
+
+        Returns:
+            ``(gamma, phi, order, min longitudinal margin, singular)``, or None where
+            ``evaluate`` would be None.
+        """
+        beta, air, free, lo_beta, span_beta = constants
         if 1.0 - beta < ORDERED_MIN_SWING:
             return None
-        tol = self.tol
-        g0, g1, g2, g3 = gamma
+        # decode: legs 2..4 in ascending key order, ties to the lower leg
+        k2, k3, k4 = acts[0], acts[1], acts[2]
+        if k2 <= k3:
+            if k3 <= k4:
+                order: tuple[int, ...] = (1, 2, 3)
+            elif k2 <= k4:
+                order = (1, 3, 2)
+            else:
+                order = (3, 1, 2)
+        elif k2 <= k4:
+            order = (2, 1, 3)
+        elif k3 <= k4:
+            order = (2, 3, 1)
+        else:
+            order = (3, 2, 1)
+        r0 = (acts[3] + 1.0) * 0.5
+        r1 = (acts[4] + 1.0) * 0.5
+        r2 = (acts[5] + 1.0) * 0.5
+        total = r0 + r1 + r2 + (acts[6] + 1.0) * 0.5
+        if total == 0.0:
+            r0 = r1 = r2 = 0.25
+        else:
+            r0 /= total
+            r1 /= total
+            r2 /= total
+        # touchdown times (< beta < 1 here: the decoder's clamp to 1 never applies)
+        p1 = air + r0 * free
+        p2 = p1 + (air + r1 * free)
+        p3 = p2 + (air + r2 * free)
+        phi = [0.0, 0.0, 0.0, 0.0]
+        o1, o2, o3 = order
+        phi[o1] = p1
+        phi[o2] = p2
+        phi[o3] = p3
         _, f1, f2, f3 = phi
-        _, p1, p2, p3 = times
+        g0 = lo_beta[0] + span_beta[0] * ((acts[7] + 1.0) * 0.5)
+        g1 = lo_beta[1] + span_beta[1] * ((acts[8] + 1.0) * 0.5)
+        g2 = lo_beta[2] + span_beta[2] * ((acts[9] + 1.0) * 0.5)
+        g3 = lo_beta[3] + span_beta[3] * ((acts[10] + 1.0) * 0.5)
+        # evaluate: legs 0, 2 left, 1, 3 right
+        tol = self.tol
         l1 = (p1 + beta) % 1.0
         l2 = (p2 + beta) % 1.0
         l3 = (p3 + beta) % 1.0
@@ -302,7 +333,6 @@ class OrderedEvaluator:
         s4 = beta if beta > p3 else p3
         singular = l1 <= tol or s2 - e1 <= tol or s3 - e2 <= tol or s4 - e3 <= tol
         best = math.inf
-        o1, o2, o3 = order
         for up, t0, t1 in ((o1, l1, e1), (o2, s2, e2), (o3, s3, e3), (0, s4, 1.0)):
             hg = 0.5 * (t1 - t0)
             mid = t0 + hg
@@ -339,4 +369,4 @@ class OrderedEvaluator:
             value = (na if na < b else b) - hg
             if value < best:
                 best = value
-        return best, singular
+        return [g0, g1, g2, g3], phi, order, best, singular
