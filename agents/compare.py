@@ -56,7 +56,15 @@ class RunRecord:
 
 GroupKey = tuple[str, str, str, str, str]
 
-_NOT_A_VARIANT = ("seed", "env.beta", "env.beta_range", "torch_threads", "log.", "eval.")
+_NOT_A_VARIANT = (
+    "seed",
+    "env.beta",
+    "env.beta_range",
+    "env.encoding",
+    "torch_threads",
+    "log.",
+    "eval.",
+)
 """Config keys that do not define a configuration (seeds, the duty factor column, logging)."""
 
 
@@ -363,7 +371,11 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
         ax.set_title(f"β = {beta}", fontsize=9)
         ax.set_xlabel("env steps")
         ax.set_ylabel("margin / (β − 3/4), worst β")
-        ax.legend(fontsize=6, loc="lower right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6, loc="lower right")
+        else:
+            ax.text(0.5, 0.5, "no learning curve\n(oracle only)", ha="center",
+                    transform=ax.transAxes)  # fmt: skip
     for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.suptitle("Learning curves: median over seeds, band = 25th-75th percentile", fontsize=10)

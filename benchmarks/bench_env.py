@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import platform
-import time
 import timeit
 from collections.abc import Callable
 from typing import Any
@@ -127,36 +126,55 @@ def cartpole_step(number: int, repeat: int) -> float:
     return best_time(cartpole_fn(), number, repeat)
 
 
-def vector_steps(mode: str, num_envs: int, steps: int, repeat: int, **kwargs: Any) -> float:
-    """Env steps per second of ``gym.make_vec`` in ``mode``."""
+def vector_fn(mode: str, num_envs: int, steps: int, **kwargs: Any) -> Callable[[], None]:
+    """``steps`` steps of ``gym.make_vec`` in ``mode`` (8 batches of uniform actions)."""
     venv = gym.make_vec(ENV_ID, num_envs=num_envs, vectorization_mode=mode, **kwargs)
     venv.reset(seed=0)
     rng = np.random.default_rng(0)
     acts = rng.uniform(-1, 1, (8, *venv.action_space.shape)).astype(np.float32)
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
+
+    def run() -> None:
         for k in range(steps):
             venv.step(acts[k % 8])
-        best = min(best, (time.perf_counter() - t0) / steps)
-    venv.close()
-    return num_envs / best
+
+    run()  # warm up (buffers, caches)
+    return run
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the benchmarks and print the table; exit status 0 (it reports, never fails)."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="fewer rounds")
-    parser.add_argument("--num-envs", type=int, default=1024)
-    parser.add_argument("--rounds", type=int, default=None, help="interleaved rounds")
-    args = parser.parse_args(argv)
-    number = 2000 if args.quick else 10000
-    rounds = args.rounds or (3 if args.quick else 9)
-    repeat = 3 if args.quick else 7
-    n = args.num_envs
+def vector_rounds(
+    num_envs: int, rounds: int, quick: bool, **kwargs: Any
+) -> dict[str, tuple[list[float], int]]:
+    """Env steps per second of SyncVectorEnv and the native vector env (ordered with a
+    fixed beta, ordered with ``beta_range``, raw), one value per interleaved round (each
+    the best of three runs), so a change of load hits all cases of a round alike."""
+    sync_steps = 3 if quick else 6
+    native_steps = 20 if quick else 50
+    specs: dict[str, tuple[str, int, dict[str, Any]]] = {
+        "sync": ("sync", sync_steps, {}),
+        "native, ordered": ("vector_entry_point", native_steps, {}),
+        "native, ordered, beta_range": (
+            "vector_entry_point",
+            native_steps,
+            {"beta_range": (0.76, 0.99)},
+        ),
+        "native, raw": ("vector_entry_point", native_steps, {"encoding": "raw"}),
+    }
+    fns = {
+        name: (vector_fn(mode, num_envs, steps, **kwargs, **extra), steps)
+        for name, (mode, steps, extra) in specs.items()
+    }
+    cases = {name: (fn, 1) for name, (fn, _) in fns.items()}
+    times = interleaved(cases, rounds)
+    return {name: (times[name], fns[name][1]) for name in fns}
 
-    versions = f"creep_env {creep_env.__version__}, gymnasium {gym.__version__}"
-    print(f"{versions}, numpy {np.__version__}, Python {platform.python_version()}")
+
+def med(xs: list[float]) -> float:
+    """Median as a float."""
+    return float(np.median(xs))
+
+
+def single_env_table(number: int, rounds: int) -> None:
+    """Time the single-environment cases in interleaved rounds and print the table."""
     slow = max(20, number // 40)
     cases: dict[str, tuple[Callable[[], Any], int]] = {
         "cartpole": (cartpole_fn(), number),
@@ -173,9 +191,6 @@ def main(argv: list[str] | None = None) -> int:
     times = interleaved(cases, rounds)
     cart = times["cartpole"]
 
-    def med(xs: list[float]) -> float:
-        return float(np.median(xs))
-
     print()
     print(f"single environment through gym.make, median of {rounds} interleaved rounds "
           "(goal: episode / CartPole step <= 1.0)")  # fmt: skip
@@ -191,21 +206,38 @@ def main(argv: list[str] | None = None) -> int:
         verdict = "PASS" if ratio <= 1.0 else "FAIL"
         print(f"  episode, {name:<28} {med(ts) * 1e6:8.2f} us   ratio {ratio:5.2f}  {verdict}")
 
-    kw: dict[str, Any] = {"full_info": False}
-    sync_steps = max(2, 20 if not args.quick else 5)
-    sync = vector_steps("sync", n, sync_steps, 2 if args.quick else 3, **kw)
-    native = vector_steps("vector_entry_point", n, 50 if args.quick else 200, repeat, **kw)
-    native_raw = vector_steps(
-        "vector_entry_point", n, 50 if args.quick else 200, repeat, encoding="raw", **kw
-    )
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmarks and print the table; exit status 0 (it reports, never fails)."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="fewer rounds")
+    parser.add_argument("--num-envs", type=int, default=1024)
+    parser.add_argument("--rounds", type=int, default=None, help="interleaved rounds")
+    parser.add_argument("--vector-only", action="store_true", help="only the vector part")
+    args = parser.parse_args(argv)
+    number = 2000 if args.quick else 10000
+    rounds = args.rounds or (3 if args.quick else 9)
+    n = args.num_envs
+
+    versions = f"creep_env {creep_env.__version__}, gymnasium {gym.__version__}"
+    print(f"{versions}, numpy {np.__version__}, Python {platform.python_version()}")
+    if not args.vector_only:
+        single_env_table(number, rounds)
+    vrounds = 3 if args.quick else 7
+    vec = vector_rounds(n, vrounds, args.quick, full_info=False)
+    sync_t, sync_steps = vec["sync"]
+    sync_rate = [n * sync_steps / t for t in sync_t]
     print()
-    print(f"vector environments, {n} envs, full_info=False "
-          "(goals: native >= 50x sync and >= 1e6 env steps/s)")  # fmt: skip
-    print(f"  SyncVectorEnv                         {sync:12,.0f} env steps/s")
-    for name, rate in (("native, ordered", native), ("native, raw", native_raw)):
-        speedup = rate / sync
-        ok = speedup >= 50 and rate >= 1e6
-        print(f"  {name:<37} {rate:12,.0f} env steps/s   {speedup:6.1f}x sync  "
+    print(f"vector environments, {n} envs, full_info=False, median of {vrounds} interleaved "
+          "rounds (goals: native >= 50x sync and >= 1e6 env steps/s)")  # fmt: skip
+    print(f"  SyncVectorEnv                         {med(sync_rate):12,.0f} env steps/s")
+    for name, (ts, steps) in vec.items():
+        if name == "sync":
+            continue
+        rate = [n * steps / t for t in ts]
+        speedup = med([r / sr for r, sr in zip(rate, sync_rate, strict=True)])
+        ok = speedup >= 50 and med(rate) >= 1e6
+        print(f"  {name:<37} {med(rate):12,.0f} env steps/s   {speedup:6.1f}x sync  "
               f"{'PASS' if ok else 'FAIL'}")  # fmt: skip
     return 0
 

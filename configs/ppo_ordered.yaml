@@ -1,5 +1,6 @@
-# Fixed-beta PPO, ordered encoding (footfall order, gap weights, placements): the best
-# configuration. Why these values: results/README.md ("What makes PPO work").
+# Fixed-beta PPO, ordered encoding (footfall order, gap weights, placements): the tuned
+# settings (fastest to the optimum; configs/ppo_ordered_sb3_defaults.yaml is the control).
+# Why these values, and what each changes: results/README.md ("What makes PPO work").
 #   creep train --config configs/ppo_ordered.yaml --seed 0 --set env.beta=0.85
 name: ppo_ordered
 algo: ppo
@@ -18,9 +19,8 @@ ppo:
   gamma: 0.0                 # one-step episodes: the return is the reward
   gae_lambda: 0.0
   normalize_advantage: true  # rewards are ~0.1 strides: normalised advantages set the scale
-  log_std_init: -0.5         # std 0.61: log_std 0 (std 1) settles in the equal-gap corner
-  target_kl: 0.02            # stop an update's epochs early: without it, late updates can wreck
-                             # a converged policy (results/README.md)
+  log_std_init: -0.5         # std 0.61; with log_std 0 more seeds settle in the equal-gap crawl
+  target_kl: 0.02            # stop an update's epochs early: exact and faster at this step size
   net_arch: [64, 64]
 log:
   eval_every: 2048

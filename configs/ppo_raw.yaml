@@ -18,9 +18,8 @@ ppo:
   gamma: 0.0                 # one-step episodes: the return is the reward
   gae_lambda: 0.0
   normalize_advantage: true  # rewards are ~0.1 strides: normalised advantages set the scale
-  log_std_init: -0.5         # std 0.61: log_std 0 (std 1) settles in the equal-gap corner
-  target_kl: 0.02            # stop an update's epochs early: without it, late updates can wreck
-                             # a converged policy (results/README.md)
+  log_std_init: -0.5
+  target_kl: 0.02
   net_arch: [64, 64]
 log:
   eval_every: 2048

@@ -33,10 +33,7 @@ groups:
   # and without target_kl
   - config: configs/ppo_ordered_sb3_defaults.yaml
     grid: {env.beta: [0.80, 0.85, 0.90, 0.95]}
-    seeds: 5
   - config: configs/ppo_ordered.yaml
     grid: {env.beta: [0.80, 0.95], ppo.log_std_init: [0.0]}
-    seeds: 5
   - config: configs/ppo_ordered.yaml
     grid: {env.beta: [0.80, 0.95], ppo.target_kl: [null]}
-    seeds: 5

@@ -96,6 +96,56 @@ def test_vector_equals_single_on_same_actions(encoding: str, reward_kind: str) -
         obs = obs_next
 
 
+@pytest.mark.parametrize(
+    "kwargs",
+    [{}, {"beta_range": (0.76, 0.99)}, {"beta": 0.9999995}, {"n_legs": 6, "beta": 0.9}],
+    ids=str,
+)
+def test_vector_default_path_equals_single_env_bitwise(kwargs: dict[str, Any]) -> None:
+    """The ordered encoding's batched specialised path (``fast_batch``) gives the single
+    env's rewards bit for bit (its general fallback near beta = 1: to 1e-12)."""
+    venv = make_vec(300, full_info=False, **kwargs)
+    assert venv._ordered is not None
+    env = gym.make(ENV_ID, full_info=False, **kwargs)
+    rng = np.random.default_rng(2)
+    _, info = venv.reset(seed=1)
+    for _ in range(2):
+        acts = _actions(venv, rng)
+        if venv.task.n_legs == 4:
+            acts[1::3, 3:7] = -1.0  # equal gaps
+            acts[2::5, :3] = 0.0  # tied keys
+        betas = info["beta"]
+        _, rewards, *_, info = venv.step(acts)
+        final = info["final_info"]
+        for k in range(venv.num_envs):
+            env.reset(options={"beta": float(betas[k])})
+            _, r, *_, i = env.step(acts[k])
+            if 1.0 - betas[k] >= 1e-6:
+                assert rewards[k] == r
+            else:
+                assert rewards[k] == pytest.approx(float(r), abs=1e-12)
+            legs = "".join(str(x) for x in final["sequence_legs"][k])
+            assert i["sequence"] == legs and final["floored"][k] == i["floored"]
+            if i["regret"] is not None:
+                assert final["regret"][k] == pytest.approx(i["regret"], abs=1e-12)
+
+
+def test_vector_step_results_safe_to_keep() -> None:
+    """Arrays returned by one step are not overwritten by the next (work buffers are
+    internal)."""
+    venv = make_vec(32, full_info=False)
+    venv.reset(seed=0)
+    rng = np.random.default_rng(0)
+    first = venv.step(_actions(venv, rng))
+    saved = [first[0].copy(), first[1].copy(), first[4]["final_info"]["sequence_legs"].copy()]
+    saved.append(first[4]["final_info"]["margin_longitudinal"].copy())
+    venv.step(_actions(venv, rng))
+    got = [first[0], first[1], first[4]["final_info"]["sequence_legs"]]
+    got.append(first[4]["final_info"]["margin_longitudinal"])
+    for a, b in zip(saved, got, strict=True):
+        assert np.array_equal(a, b)
+
+
 def test_vector_seeding_and_contexts() -> None:
     a, b = make_vec(64, beta_range=(0.8, 0.95)), make_vec(64, beta_range=(0.8, 0.95))
     oa, _ = a.reset(seed=7)

@@ -1,5 +1,12 @@
 """Native vector form of ``creep_env/CreepingGait-v0``: N gait designs per step, no loop
-over environments (batched decoder + ``creep_env.batch.batch_min_longitudinal_margin``).
+over environments.
+
+Default path (ordered encoding, longitudinal reward, ``full_info=False``):
+``fast_batch.OrderedBatchEvaluator``, the single environment's decoder and
+``fast.OrderedEvaluator`` vectorised, so the rewards are the single environment's bit for
+bit (rows with ``1 - beta < 1e-6`` go to ``creep_env.batch``); with a fixed beta its
+per-beta constants are scalars. Otherwise (raw encoding, static reward, ``full_info``):
+``Encoding.decode_batch`` + ``creep_env.batch.batch_min_longitudinal_margin``.
 
 ``gym.make_vec("creep_env/CreepingGait-v0", num_envs=N,
 vectorization_mode="vector_entry_point", **env_kwargs)`` builds it; it takes the single
@@ -24,10 +31,14 @@ Info of ``step`` (dict of arrays, cheap):
 * with ``full_info=True`` also ``final_info["infos"]``: the list of the single
   environment's per-episode info dicts (slow: one Python evaluation per env).
 
+Copies: every array returned by ``reset`` and ``step`` (observations, rewards, flags,
+info arrays) is new, never a view of the work buffers or of the internal contexts, so
+callers may keep and modify them.
+
 Randomness: one generator (``self.np_random``, seeded by ``reset(seed=...)``) draws all
 N contexts at once, so the contexts are not those of N single environments seeded
 ``seed + i``; the rewards of the same ``(beta, action)`` pairs are the same as the single
-environment's (to 1e-12, the batched evaluator's agreement).
+environment's (bit for bit on the default path, else to 1e-12).
 """
 
 from __future__ import annotations
@@ -41,7 +52,8 @@ from numpy.typing import NDArray
 
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.envs.creeping_gait import DEFAULT_BETA, DEFAULT_MARGIN_FLOOR, GaitTask, RewardKind
-from creep_env.envs.encodings import DEFAULT_SNAP_TOL, sequence_legs_batch
+from creep_env.envs.encodings import DEFAULT_SNAP_TOL, OrderedEncoding, sequence_legs_batch
+from creep_env.envs.fast_batch import OrderedBatchEvaluator
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import min_static_margin
@@ -106,11 +118,27 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self._beta: FloatArray | None = None
+        self._beta_scalar: float | None = None
+        """The common duty factor of the current episodes when all share one (fast path)."""
+        self._ordered: OrderedBatchEvaluator | None = None
+        if isinstance(self.encoding, OrderedEncoding):
+            try:
+                self._ordered = OrderedBatchEvaluator(self.encoding)
+            except ValueError:  # lateral positions other than Eq. 23's: general path
+                self._ordered = None
+        self._fixed_optimum: tuple[float, float] | None = None
 
     def _contexts(self, options: dict[str, Any] | None) -> FloatArray:
+        """The next N duty factors; sets ``_beta_scalar`` when they are all one value."""
+        self._beta_scalar = None
         if options and "beta" in options:
             raw = np.broadcast_to(np.asarray(options["beta"], dtype=np.float64), (self.num_envs,))
-            return np.array([self.task.check_beta(float(b)) for b in raw])
+            out = np.array([self.task.check_beta(float(b)) for b in raw])
+            if out.min() == out.max():
+                self._beta_scalar = float(out[0])
+            return out
+        if self.task.beta_range is None:
+            self._beta_scalar = self.task.beta
         return self.task.sample_betas(self.np_random, self.num_envs)
 
     def reset(
@@ -137,11 +165,18 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         if beta is None:
             raise RuntimeError("call reset() before step()")
         task = self.task
-        b, g, d, p = self.encoding.decode_batch(actions, beta)
-        m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)
+        beta_scalar = self._beta_scalar
+        slow = task.reward_kind == "static" or self.full_info
+        ordered = self._ordered
+        if ordered is not None and not slow:
+            m_long, seq_legs = ordered(actions, beta, beta_scalar)
+        else:
+            b, g, d, p = self.encoding.decode_batch(actions, beta)
+            m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)
+            seq_legs = sequence_legs_batch(p)
         final: dict[str, Any] = {"beta": beta, "margin_longitudinal": m_long}
         gaits: list[GaitFormula] | None = None
-        if task.reward_kind == "static" or self.full_info:
+        if slow:
             gaits = [GaitFormula(b[k, 0], g[k], d[k], p[k]) for k in range(self.num_envs)]
         if task.reward_kind == "static":
             assert gaits is not None
@@ -154,8 +189,8 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         if task.scale != 1.0:
             reward *= task.scale
         final["floored"] = floored
-        final["sequence_legs"] = sequence_legs_batch(p)
-        optimum = self._optima(beta)
+        final["sequence_legs"] = seq_legs
+        optimum = self._optima(beta, beta_scalar)
         final["optimum"] = optimum
         if task.reward_kind == "longitudinal":
             final["regret"] = optimum * task.scale - reward
@@ -181,8 +216,13 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             info,
         )
 
-    def _optima(self, beta: FloatArray) -> FloatArray:
+    def _optima(self, beta: FloatArray, beta_scalar: float | None = None) -> FloatArray:
         task = self.task
+        if beta_scalar is not None:  # one value for all: the single env's, cached
+            c = self._fixed_optimum
+            if c is None or c[0] != beta_scalar:
+                c = self._fixed_optimum = (beta_scalar, self._optima(beta[:1])[0])
+            return np.full(beta.shape, c[1])
         if task.closed_form and bool(np.all(beta <= task.beta_high)):
             ok = (beta >= task.creeping_threshold) & (beta < 1.0)
             return np.where(ok, beta - 0.75, np.nan)
