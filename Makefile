@@ -17,6 +17,7 @@ $(STAMP): pyproject.toml constraints.txt
 
 demo: $(STAMP)
 	$(BIN)/creep table
+	$(BIN)/creep demo
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

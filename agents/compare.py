@@ -287,7 +287,7 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
 
     from creep_env.paper import TABLE_I
 
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    fig, ax = plt.subplots(figsize=(8.0, 5.0))
     b = np.linspace(0.75, 1.0, 200)
     styles = {"1423": ("k", "-"), "1342": ("tab:red", "--"), "1432": ("tab:gray", ":")}
     names = {
@@ -299,18 +299,18 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
         if seq in styles:
             c, ls = styles[seq]
             ax.plot(b, [form(x) for x in b], color=c, ls=ls, lw=1.2, label=f"Table I {names[seq]}")
-    keys = sorted({r.group_key for r in runs})
+    methods = sorted({r.group_key[:4] for r in runs})  # one colour per method, any beta
     markers = "o^sDvP*X"
-    for k, key in enumerate(keys):
-        pts = [p for r in runs if r.group_key == key for p in r.evaluation["points"]]
-        jitter = (k - (len(keys) - 1) / 2) * 0.0012
+    for k, method in enumerate(methods):
+        pts = [p for r in runs if r.group_key[:4] == method for p in r.evaluation["points"]]
+        jitter = (k - (len(methods) - 1) / 2) * min(0.0015, 0.012 / max(len(methods), 1))
         ax.scatter(
             [p["beta"] + jitter for p in pts],
             [_FLOOR if p["margin"] is None else max(p["margin"], _FLOOR) for p in pts],
             s=14,
             marker=markers[k % len(markers)],
             alpha=0.6,
-            label=_label(key),
+            label=_label((*method, "")),
             zorder=3,
         )
     ax.set_xlim(0.75, 1.0)
@@ -323,9 +323,9 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
         f"margins below {_FLOOR} (or -inf) are drawn at {_FLOOR}",
         fontsize=10,
     )
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 

@@ -1,6 +1,7 @@
 """Speed and success of the best PPO configuration on this machine (issue 4 goals).
 
-Run ``python benchmarks/bench_train.py`` (``--quick``: two seeds at beta 0.80 only).
+Run ``python benchmarks/bench_train.py`` (``--quick``: two seeds at beta 0.80 only;
+``--config configs/ppo_ordered_sb3_defaults.yaml`` for the SB3-default control).
 Each run is a full ``creep train`` of ``configs/ppo_ordered.yaml`` in a temporary
 folder, one after the other, with one torch thread. It prints, per run, the learned
 sequence, the worst margin / (beta - 3/4), the env steps and wall time at which the
@@ -40,12 +41,13 @@ def main() -> int:
     parser.add_argument("--quick", action="store_true", help="two seeds at beta 0.80")
     parser.add_argument("--seeds", type=int, default=3, help="seeds per beta")
     parser.add_argument("--betas", type=float, nargs="+", default=[0.80, 0.85, 0.90, 0.95])
+    parser.add_argument("--config", type=Path, default=CONFIG, help="a fixed-beta PPO config")
     args = parser.parse_args()
     betas = [0.80] if args.quick else args.betas
     seeds = 2 if args.quick else args.seeds
     torch.set_num_threads(1)
     print(f"{platform.processor() or platform.machine()}, torch {torch.__version__}, 1 thread")
-    print(f"config {CONFIG.name}; {seeds} seed(s) at beta {', '.join(map(str, betas))}")
+    print(f"config {args.config.name}; {seeds} seed(s) at beta {', '.join(map(str, betas))}")
     print(f"{'beta':>5} {'seed':>4} {'seq':>5} {'ratio':>7} {'steps to 99%':>12} "
           f"{'s to 99%':>8} {'steps':>7} {'wall s':>7} {'steps/s':>8}")  # fmt: skip
     ok = True
