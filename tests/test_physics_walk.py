@@ -48,7 +48,7 @@ def test_hexapod_tripod_like_creep_walks() -> None:
     for k, leg in enumerate(order):
         phi[leg - 1] = k / 6.0
     beta = 0.9
-    # default geometry: hips at x = 1, 0, -1 strides, reach 1/2
+    # feet around hips at x = 1, 0, -1 strides with strokes of 0.9
     gamma = [1.0 + 0.45, 1.45, 0.45, 0.45, -0.55, -0.55]
     gait = GaitFormula(beta, gamma, [0.25, -0.25] * 3, phi)
     assert min_static_margin(gait) > 0.05

@@ -16,14 +16,15 @@ GAIT_1324 = GaitFormula(
     0.9, [0.95, 0.95, -0.05, -0.05], [0.25, -0.25, 0.25, -0.25], [0.0, 0.5, 0.25, 0.75]
 )
 """Sequence 1324 at beta = 0.9 (best margin beta - 1 < 0, Table I): touchdowns 1, 3, 2, 4
-with equal gaps 1/4 = (1 - beta) + slack, every stroke centred in its workspace of
-``LegGeometry.default(4)``; its minimum longitudinal margin is -0.175 strides."""
+with equal gaps 1/4 = (1 - beta) + slack, strokes centred in front [0, 1] and hind
+[-1, 0] (inside ``LegGeometry.default(4)``); its minimum longitudinal margin is -0.175
+strides."""
 
 
 def random_pairs(n: int, seed: int, gap: float = 0.02) -> list[tuple[GaitFormula, float, float]]:
     """``n`` random quadruped ``(gait, t, kinematic static margin)`` with the margin at
-    least ``gap`` strides from zero: duty factors 0.5-1, feet anywhere in the default
-    workspaces (front [0, 1], hind [-1, 0]), lateral offsets 0.15-0.35, random phases
+    least ``gap`` strides from zero: duty factors 0.5-1, feet anywhere in front [0, 1],
+    hind [-1, 0] (inside the default workspaces), lateral offsets 0.15-0.35, random phases
     and times (any support pattern: 2, 3 or 4 feet, stable or not)."""
     rng = np.random.default_rng(seed)
     out: list[tuple[GaitFormula, float, float]] = []

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Regenerates everything in results/ (run from the repository root, after `make demo`
+# or `make test` has created .venv): the PPO experiment of results/README.md
+# (runs/experiment/, gitignored; finished runs are skipped, so this resumes) and the
+# hexapod study of results/hexapod/README.md.
+set -e
+C=.venv/bin/creep
+E=runs/experiment
+$C sweep configs/sweep_experiment.yaml --max-parallel 2
+$C compare $E --out results/experiment
+$C compare $E/ppo_ordered/beta=0.8 $E/ppo_ordered/beta=0.85 $E/ppo_ordered/beta=0.9 \
+  $E/ppo_ordered/beta=0.95 $E/ppo_raw $E/random $E/cma $E/oracle/beta=0.8 \
+  $E/oracle/beta=0.85 $E/oracle/beta=0.9 $E/oracle/beta=0.95 --out results/fixed_beta
+$C compare $E/ppo_contextual $E/oracle/default --out results/contextual
+$C compare $E/ppo_ordered $E/ppo_ordered_sb3_defaults --out results/ablations
+$C evaluate $E/ppo_ordered/beta=0.85/seed_0 --out results/gait_fixed_beta
+$C evaluate $E/ppo_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/gait_contextual
+sh results/hexapod/make.sh
