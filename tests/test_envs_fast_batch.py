@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from action_samples import ordered_actions
 
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.envs.encodings import OrderedEncoding, make_encoding, sequence_legs_batch
@@ -15,20 +16,7 @@ from creep_env.paper import eq38_gait
 
 
 def _actions(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
-    """Uniform actions (some outside the box), half the gap weights zero (singular), some
-    a hair above zero (near-singular), tied keys, extreme placements, all-equal gaps."""
-    dim = 3 * n - 1
-    acts = rng.uniform(-1.2, 1.2, (size, dim))
-    w = acts[:, n - 1 : 2 * n - 1]
-    w[rng.random((size, n)) < 0.5] = -1.0
-    near = rng.random(size) < 0.2
-    w[near] += np.abs(rng.normal(0.0, 1e-9, (int(near.sum()), n)))
-    ties = rng.random(size) < 0.15
-    acts[ties, : n - 1] = rng.choice([-1.0, 0.0, 1.0], (int(ties.sum()), n - 1))
-    ends = rng.random(size) < 0.15
-    acts[ends, 2 * n - 1 :] = rng.choice([-1.0, 1.0], (int(ends.sum()), n))
-    acts[rng.random(size) < 0.05, n - 1 : 2 * n - 1] = -1.0  # all gaps equal
-    return acts.astype(np.float32)
+    return ordered_actions(rng, n, size).astype(np.float32)
 
 
 def _betas(rng: np.random.Generator, n: int, size: int) -> np.ndarray:

@@ -1,0 +1,23 @@
+"""Random ordered-encoding actions that hit the evaluators' hard cases, shared by the
+tests of the single-env and the batched specialised evaluators."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def ordered_actions(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
+    """Uniform actions (some outside the box), half the gap weights zero (singular), some
+    a hair above zero (near-singular), tied keys, extreme placements, all-equal gaps."""
+    dim = 3 * n - 1
+    acts = rng.uniform(-1.2, 1.2, (size, dim))
+    w = acts[:, n - 1 : 2 * n - 1]
+    w[rng.random((size, n)) < 0.5] = -1.0
+    near = rng.random(size) < 0.2
+    w[near] += np.abs(rng.normal(0.0, 1e-9, (int(near.sum()), n)))
+    ties = rng.random(size) < 0.15
+    acts[ties, : n - 1] = rng.choice([-1.0, 0.0, 1.0], (int(ties.sum()), n - 1))
+    ends = rng.random(size) < 0.15
+    acts[ends, 2 * n - 1 :] = rng.choice([-1.0, 1.0], (int(ends.sum()), n))
+    acts[rng.random(size) < 0.05, n - 1 : 2 * n - 1] = -1.0  # all gaps equal
+    return acts
