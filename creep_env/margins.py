@@ -33,6 +33,7 @@ __all__ = [
     "MarginTrace",
     "PhaseMargins",
     "SupportPhase",
+    "crossing_pairs",
     "interference",
     "longitudinal_margin",
     "margin_trace",
@@ -122,13 +123,17 @@ def _cross_section(points: list[Point]) -> tuple[float, float] | None:
     return a, b
 
 
-def longitudinal_margin(points: list[Point]) -> float:
-    """Longitudinal stability margin (Def. 10) of feet ``points`` around the COG at 0."""
-    section = _cross_section(points)
+def _margin_of(section: tuple[float, float] | None) -> float:
+    """``min(b, -a)`` of a cross-section ``(a, b)``; ``-inf`` when there is none."""
     if section is None:
         return -math.inf
     a, b = section
     return min(b, -a)
+
+
+def longitudinal_margin(points: list[Point]) -> float:
+    """Longitudinal stability margin (Def. 10) of feet ``points`` around the COG at 0."""
+    return _margin_of(_cross_section(points))
 
 
 def _cross(o: Point, p: Point, q: Point) -> float:
@@ -178,6 +183,22 @@ def static_margin(points: list[Point]) -> float:
 
 
 # ------------------------------------------------------------- over the cycle
+def crossing_pairs(
+    delta: tuple[float, ...] | list[float],
+) -> tuple[list[tuple[int, int, float, float]], list[int]]:
+    """Left-right foot pairs ``(i, j, w_i, w_j)`` (indices, left first) whose segment
+    crosses the x axis at ``w_i x_i + w_j x_j``, and the indices of feet on the axis."""
+    n = len(delta)
+    pairs = [
+        (i, j, -delta[j] / (delta[i] - delta[j]), delta[i] / (delta[i] - delta[j]))
+        for i in range(n)
+        if delta[i] > 0.0
+        for j in range(n)
+        if delta[j] < 0.0
+    ]
+    return pairs, [i for i in range(n) if delta[i] == 0.0]
+
+
 def min_longitudinal_margin(gait: GaitFormula, tol: float = EVENT_TOL) -> float:
     """Minimum over the cycle of the longitudinal stability margin (Eq. 6, Eq. 33).
 
@@ -189,14 +210,7 @@ def min_longitudinal_margin(gait: GaitFormula, tol: float = EVENT_TOL) -> float:
     n = len(phi)
     times = sorted([*phi, *((p + b) % 1.0 for p, b in zip(phi, beta, strict=True))])
     m = len(times)
-    left = [i for i in range(n) if delta[i] > 0.0]
-    right = [i for i in range(n) if delta[i] < 0.0]
-    axis = [i for i in range(n) if delta[i] == 0.0]
-    pairs = [
-        (i, j, -delta[j] / (delta[i] - delta[j]), delta[i] / (delta[i] - delta[j]))
-        for i in left
-        for j in right
-    ]
+    pairs, axis = crossing_pairs(delta)
     best = math.inf
     for k in range(m):
         t0 = times[k]
@@ -308,8 +322,8 @@ def margin_trace(gait: GaitFormula, tol: float = EVENT_TOL) -> MarginTrace:
                 t_start=ph.t_start,
                 t_end=ph.t_end,
                 legs=ph.legs,
-                longitudinal_start=longitudinal_margin(start),
-                longitudinal_end=longitudinal_margin(end),
+                longitudinal_start=_margin_of(sec_start),
+                longitudinal_end=_margin_of(sec_end),
                 rear_start=-sec_start[0] if sec_start else -math.inf,
                 front_end=sec_end[1] if sec_end else -math.inf,
                 static_start=static_margin(start),

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from action_samples import ordered_actions
+from action_samples import ordered_actions, ordered_betas
 
 from creep_env import GaitFormula, min_longitudinal_margin
 from creep_env.envs.creeping_gait import CreepingGaitEnv, GaitTask
@@ -22,12 +22,7 @@ def _actions(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
 
 
 def _betas(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
-    lo = 1.0 - 1.0 / n
-    beta = rng.uniform(lo, 1.0, size)
-    special = [lo, 0.8, 0.9, 0.95, 0.99, 1.0 - ORDERED_MIN_SWING, 0.9999999, 1.0]
-    pick = rng.random(size) < 0.2
-    beta[pick] = rng.choice([b for b in special if b >= lo], int(pick.sum()))
-    return beta
+    return ordered_betas(rng, n, size)
 
 
 @pytest.mark.parametrize("n_legs", [4, 6, 8])

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from action_samples import ordered_actions
+from action_samples import ordered_actions, ordered_betas
 
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.envs.encodings import OrderedEncoding, make_encoding, sequence_legs_batch
@@ -20,12 +20,7 @@ def _actions(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
 
 
 def _betas(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
-    lo = 1.0 - 1.0 / n
-    beta = rng.uniform(lo, 1.0, size)
-    special = [lo, 0.8, 0.9, 0.95, 0.99, 1.0 - ORDERED_MIN_SWING, 0.9999999, 1.0]
-    pick = rng.random(size) < 0.2
-    beta[pick] = rng.choice([b for b in special if b >= lo], int(pick.sum()))
-    return beta
+    return ordered_betas(rng, n, size)
 
 
 def _encoding(n: int, half_width: float = 0.25) -> OrderedEncoding:

@@ -21,26 +21,12 @@ import itertools
 import math
 
 from creep_env.gait import EVENT_TOL, sequence_string
-from creep_env.margins import static_margin
+from creep_env.margins import crossing_pairs, static_margin
 
 __all__ = ["Evaluator", "FastResult", "OrderedEvaluator", "evaluate"]
 
 FastResult = tuple[float, float | None, bool, bool, str]
 """``(min longitudinal margin, min static margin or None, creeping, singular, sequence)``."""
-
-Pair = tuple[int, int, float, float]
-
-
-def _pairs(delta: list[float]) -> tuple[list[Pair], list[int]]:
-    n = len(delta)
-    pairs = [
-        (i, j, -delta[j] / (delta[i] - delta[j]), delta[i] / (delta[i] - delta[j]))
-        for i in range(n)
-        if delta[i] > 0.0
-        for j in range(n)
-        if delta[j] < 0.0
-    ]
-    return pairs, [i for i in range(n) if delta[i] == 0.0]
 
 
 class Evaluator:
@@ -50,7 +36,7 @@ class Evaluator:
     def __init__(self, delta: list[float], tol: float = EVENT_TOL) -> None:
         self.delta = list(delta)
         self.n = len(delta)
-        self.pairs, self.axis = _pairs(self.delta)
+        self.pairs, self.axis = crossing_pairs(self.delta)
         self.tol = tol
 
     def __call__(
