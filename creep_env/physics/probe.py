@@ -21,13 +21,21 @@ pattern is the hull of MuJoCo's foot-floor contact points and the centre of
 gravity is the machine's centre of mass (``subtree_com``), both in metres and
 converted to strides. Theorem 1 predicts the verdict from the sign of the
 kinematic static margin (Def. 4); ``tests/test_physics_probe.py`` checks it.
+
+When MuJoCo itself finds the simulation unstable (a NaN, an infinity or a huge value
+in the positions, velocities, accelerations or controls; MuJoCo then resets the state,
+which would read as a machine at rest) ``probe`` raises ``UnstableSimulation`` instead
+of giving a verdict.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from creep_env.gait import GaitError, GaitFormula
@@ -35,7 +43,15 @@ from creep_env.margins import longitudinal_margin, static_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.trajectory import foot_targets
 
-__all__ = ["HOLD_S", "TILT_LIMIT_RAD", "ProbeResult", "probe", "probe_pose"]
+__all__ = [
+    "HOLD_S",
+    "MAX_HOLD_S",
+    "TILT_LIMIT_RAD",
+    "ProbeResult",
+    "UnstableSimulation",
+    "probe",
+    "probe_pose",
+]
 
 HOLD_S = 0.5
 """How long (seconds) gravity acts on the held machine before the verdict."""
@@ -45,6 +61,9 @@ TILT_LIMIT_RAD = 0.05
 
 A standing machine tilts by well under 1e-3 rad (the servos' and the floor's
 compliance); a tipping one falls onto its lifted foot, some 0.1 rad or more."""
+
+MAX_HOLD_S = 60.0
+"""Longest hold accepted (seconds of simulated time, 30,000 steps of 2 ms)."""
 
 _CHECK_EVERY = 5  # time steps between checks of tilt and stray contacts
 
@@ -99,6 +118,41 @@ class ProbeResult:
         }
 
 
+class UnstableSimulation(GaitError):
+    """MuJoCo reported the simulation unstable: the experiment has no verdict."""
+
+
+_INSTABILITY = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADCTRL,
+)
+
+
+@contextmanager
+def _quiet_mujoco() -> Iterator[None]:
+    """MuJoCo's own warnings (printed on stdout) are read from ``data.warning`` instead."""
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda _msg: None)
+    try:
+        yield
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
+def _check_stable(machine: Machine) -> None:
+    """``UnstableSimulation`` if MuJoCo has flagged NaN, Inf or huge values so far."""
+    for w in _INSTABILITY:
+        stat = machine.data.warning[int(w)]
+        if stat.number > 0:
+            what = mujoco.mju_warningText(w, int(stat.lastinfo)).split(". ")[0]
+            raise UnstableSimulation(
+                f"MuJoCo reports an unstable simulation ({what}) at {machine.time_s:.4f} s: "
+                "no verdict (the machine or pose is outside what the model can simulate)"
+            )
+
+
 def probe_pose(gait: GaitFormula, t: float, spec: MachineSpec) -> np.ndarray:
     """Foot positions of the probe at time ``t`` (``(n, 3)``, metres, see ``Machine``):
     supporting feet on the floor (Eq. 2-3), the others at their swing position and
@@ -130,12 +184,21 @@ def probe(
         raise GaitError(f"the machine has {machine.n_legs} legs, the gait {gait.n_legs}")
     if not math.isfinite(t):
         raise GaitError(f"t = {t} is not finite")
-    if not hold_s > 0.0:
-        raise GaitError(f"hold_s = {hold_s} must be > 0")
+    if not 0.0 < hold_s <= MAX_HOLD_S:
+        raise GaitError(f"hold_s = {hold_s} must be in (0, {MAX_HOLD_S:g}] seconds")
+    with _quiet_mujoco():
+        return _probe(gait, t, machine, hold_s, tilt_limit_rad)
+
+
+def _probe(
+    gait: GaitFormula, t: float, machine: Machine, hold_s: float, tilt_limit_rad: float
+) -> ProbeResult:
+    spec = machine.spec
     t = t % 1.0
     stance = gait.support(t)
     kin_points = list(gait.foot_positions(t).values())
     machine.pose(probe_pose(gait, t, spec))
+    _check_stable(machine)
 
     n_steps = max(1, round(hold_s / spec.timestep_s))
     swing = set(range(1, gait.n_legs + 1)) - set(stance)
@@ -145,6 +208,7 @@ def probe(
     while done < n_steps:
         k = min(_CHECK_EVERY, n_steps - done)
         machine.step(k)
+        _check_stable(machine)
         done += k
         max_tilt = max(max_tilt, machine.tilt())
         if not stray:
