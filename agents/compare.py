@@ -179,16 +179,6 @@ def load_run(run_dir: Path) -> RunRecord:
     return RunRecord(run_dir, config, evaluation, curve)
 
 
-def _pct(values: Sequence[float], q: float) -> float:
-    xs = sorted(values)
-    if not xs:
-        return math.nan
-    pos = q * (len(xs) - 1)
-    lo = math.floor(pos)
-    hi = min(lo + 1, len(xs) - 1)
-    return xs[lo] + (xs[hi] - xs[lo]) * (pos - lo)
-
-
 def summarise(runs: Sequence[RunRecord]) -> list[GroupSummary]:
     """One summary per configuration, in a stable order."""
     assign_variants(runs)

@@ -31,17 +31,19 @@ from __future__ import annotations
 import itertools
 import os
 import time
-from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from agents.config import ConfigError, config_to_dict, load_config, read_yaml
+from agents.config import config_to_dict, load_config, read_yaml
 from agents.runs import RunError, atomic_write_json, is_finished, read_evaluation
+from agents.sweep_spec import RunResult, RunSpec, SweepError
 
 __all__ = [
     "Executor",
     "LocalExecutor",
+    "RunResult",
     "RunSpec",
     "SerialExecutor",
     "SweepError",
@@ -53,51 +55,6 @@ __all__ = [
 
 _SWEEP_KEYS = {"out", "seeds", "groups"}
 _GROUP_KEYS = {"config", "grid", "set", "seeds"}
-
-
-class SweepError(ConfigError):
-    """A sweep file is not valid."""
-
-
-@dataclass(frozen=True)
-class RunSpec:
-    """One run of a sweep: everything ``run_one`` needs, picklable."""
-
-    config: str
-    """Path of the experiment config (YAML)."""
-    overrides: tuple[tuple[str, Any], ...]
-    """Dotted-key overrides, applied in order (grid values and ``set``)."""
-    seed: int
-    """Seed of the run (overrides the config's)."""
-    run_dir: str
-    """Run folder."""
-    label: str = ""
-    """Grid label of the run (``beta=0.8``), for logs."""
-
-    def override_dict(self) -> dict[str, Any]:
-        """Overrides including the seed."""
-        return {**dict(self.overrides), "seed": self.seed}
-
-    def argv(self, run_dir: str | None = None) -> list[str]:
-        """The ``creep`` command that runs this spec alone (into ``run_dir`` if given)."""
-        from agents.config import ExperimentConfig
-
-        cfg: ExperimentConfig = load_config(self.config, self.override_dict())
-        cmd = "train" if cfg.algo == "ppo" else "baseline"
-        out = ["creep", cmd]
-        if cmd == "baseline":
-            out.append(cfg.algo)
-        out += ["--config", self.config, "--seed", str(self.seed), "--out", run_dir or self.run_dir]
-        for k, v in self.overrides:
-            out += ["--set", f"{k}={_yaml_scalar(v)}"]
-        return out
-
-
-def _yaml_scalar(v: Any) -> str:
-    import yaml
-
-    text: str = yaml.safe_dump(v, default_flow_style=True).strip()
-    return text.removesuffix("\n...").strip()
 
 
 @dataclass
@@ -211,18 +168,6 @@ def expand(sweep: Sweep) -> list[RunSpec]:
                 seen[str(run_dir)] = spec
                 specs.append(spec)
     return specs
-
-
-@dataclass(frozen=True)
-class RunResult:
-    """What ``run_one`` reports back."""
-
-    run_dir: str
-    status: str
-    """'done' (ran now), 'skipped' (finished before) or 'failed'."""
-    success: bool | None
-    wall_time: float
-    error: str = ""
 
 
 def run_one(spec: RunSpec) -> RunResult:
@@ -382,8 +327,3 @@ def run_sweep(
         compare_runs([sweep.out], sweep.out / "compare")
         log(f"comparison written to {sweep.out / 'compare'}")
     return results
-
-
-def specs_by_dir(specs: Iterable[RunSpec]) -> dict[str, RunSpec]:
-    """Index specs by run folder."""
-    return {s.run_dir: s for s in specs}

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.runs import is_finished
-from agents.sweep import RunResult, RunSpec, SweepError
+from agents.sweep_spec import RunResult, RunSpec, SweepError
 
 __all__ = ["RayExecutor"]
 

@@ -25,9 +25,11 @@ __all__ = [
     "GaitError",
     "GaitEvent",
     "GaitFormula",
+    "SupportPhase",
     "gait_name",
     "leg_side",
     "sequence_string",
+    "support_phases",
 ]
 
 EVENT_TOL = 1e-9
@@ -227,8 +229,6 @@ class GaitFormula:
 
     def max_legs_up(self, tol: float = EVENT_TOL) -> int:
         """Largest number of feet in the air during any support phase."""
-        from creep_env.margins import support_phases
-
         return max(self.n_legs - len(ph.legs) for ph in support_phases(self, tol))
 
     @property
@@ -299,3 +299,59 @@ class GaitFormula:
         except json.JSONDecodeError as exc:
             raise GaitError(f"not valid JSON: {exc.msg} at line {exc.lineno}") from None
         return cls.from_dict(data)
+
+
+# ------------------------------------------------------------- support phases
+@dataclass(frozen=True, slots=True)
+class SupportPhase:
+    """An open time interval with a constant set of feet on the ground.
+
+    ``x_mid`` holds the supporting feet's x at the phase's midpoint, in the order of
+    ``legs``; at any time ``t`` of the phase a foot is at ``x_mid - (t - t_mid)``.
+    """
+
+    t_start: float
+    t_end: float
+    legs: tuple[int, ...]
+    x_mid: tuple[float, ...]
+
+    @property
+    def duration(self) -> float:
+        """Length of the phase in cycles."""
+        return self.t_end - self.t_start
+
+    def points(self, gait: GaitFormula, t: float) -> list[tuple[float, float]]:
+        """Foot positions ``(x, y)`` of the phase's feet at time ``t`` (within the phase)."""
+        shift = t - 0.5 * (self.t_start + self.t_end)
+        return [
+            (x - shift, gait.delta[leg - 1]) for leg, x in zip(self.legs, self.x_mid, strict=True)
+        ]
+
+
+def support_phases(gait: GaitFormula, tol: float = EVENT_TOL) -> list[SupportPhase]:
+    """The support phases of one cycle, in time order, starting at the first event.
+
+    Phases shorter than ``tol`` are instants of a singular gait and are skipped (see
+    ``EVENT_TOL``); the support of a phase is read at its midpoint, where it is
+    unambiguous.
+    """
+    phi, beta, gamma = gait.phi, gait.beta, gait.gamma
+    n = len(phi)
+    times = sorted([*phi, *((p + b) % 1.0 for p, b in zip(phi, beta, strict=True))])
+    m = len(times)
+    phases: list[SupportPhase] = []
+    for k in range(m):
+        t0 = times[k]
+        t1 = times[k + 1] if k + 1 < m else times[0] + 1.0
+        if t1 - t0 <= tol:
+            continue
+        mid = 0.5 * (t0 + t1)
+        legs: list[int] = []
+        xs: list[float] = []
+        for i in range(n):
+            u = (mid - phi[i]) % 1.0
+            if u <= beta[i]:
+                legs.append(i + 1)
+                xs.append(gamma[i] - u)
+        phases.append(SupportPhase(t0, t1, tuple(legs), tuple(xs)))
+    return phases

@@ -290,6 +290,14 @@ class GaitTask:
         self._table_i[key] = value
         return value
 
+    def closed_form_optima(self, beta: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``optimum`` of each duty factor (``nan`` where it is None) where the closed form
+        holds (``closed_form`` and every ``beta <= beta_high``); the caller checks that."""
+        slope, intercept = self._crawl_form
+        ok = (beta >= self.creeping_threshold) & (beta < 1.0)
+        out: NDArray[np.float64] = np.where(ok, slope * beta + intercept, np.nan)
+        return out
+
     # --------------------------------------------------------------- reward
     def evaluate_action(self, action: Any, beta: float) -> tuple[float, dict[str, Any]]:
         """Reward and info of ``action`` at duty factor ``beta`` (the step path): clipped,
@@ -303,9 +311,7 @@ class GaitTask:
         acts = enc.clean(action)
         ordered = self._ordered
         if ordered is not None and isinstance(enc, OrderedEncoding) and not self.want_static:
-            c = enc._consts
-            if c is None or c[0] != beta:
-                c = enc.beta_constants(beta)
+            c = enc.beta_constants(beta)
             if self.n_legs == 4:
                 res = ordered.quadruped_step(acts, c)
                 if res is None:

@@ -145,8 +145,10 @@ class Encoding(ABC):
         self._lo = [lo for lo, _ in ws]
         self._span = [hi - lo for lo, hi in ws]
         self.delta = list(geometry.delta())
-        self._lo_arr = np.array(self._lo, dtype=np.float64)
-        self._span_arr = np.array(self._span, dtype=np.float64)
+        self.placement_lo: FloatArray = np.array(self._lo, dtype=np.float64)
+        """Rear end ``lo_i`` of each leg's workspace (placements start at ``lo_i + beta``)."""
+        self.placement_span: FloatArray = np.array(self._span, dtype=np.float64)
+        """Length ``hi_i - lo_i`` of each leg's workspace."""
         self._delta_arr = np.array(self.delta, dtype=np.float64)
         self._consts: tuple[float, float, float, list[float], list[float]] | None = None
 
@@ -208,7 +210,7 @@ class Encoding(ABC):
 
     def _gamma_batch(self, acts: FloatArray, beta: FloatArray) -> FloatArray:
         b = beta[:, None]
-        out: FloatArray = self._lo_arr + b + (self._span_arr - b) * ((acts + 1.0) * 0.5)
+        out: FloatArray = self.placement_lo + b + (self.placement_span - b) * ((acts + 1.0) * 0.5)
         return out
 
     def _placement_action(self, gait: GaitFormula) -> list[float]:

@@ -96,8 +96,8 @@ class OrderedBatchEvaluator:
         self.encoding = encoding
         self.n = n = encoding.n_legs
         self.dim = encoding.dim
-        self._lo = encoding._lo_arr[:, None]
-        self._span = encoding._span_arr[:, None]
+        self._lo = encoding.placement_lo[:, None]
+        self._span = encoding.placement_span[:, None]
         self._buf: _Buffers | None = None
         self._beta_consts: tuple[float, FloatArray, FloatArray] | None = None
         # (leg, substitute), 0-based: while `leg` swings, the foremost right foot (leg 1),

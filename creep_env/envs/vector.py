@@ -224,8 +224,7 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
                 c = self._fixed_optimum = (beta_scalar, self._optima(beta[:1])[0])
             return np.full(beta.shape, c[1])
         if task.closed_form and bool(np.all(beta <= task.beta_high)):
-            ok = (beta >= task.creeping_threshold) & (beta < 1.0)
-            return np.where(ok, beta - 0.75, np.nan)
+            return task.closed_form_optima(beta)
         if not self.full_info:
             return np.full(beta.shape, np.nan)
         out = [task.optimum(float(x)) for x in beta]

@@ -1,0 +1,92 @@
+"""Layering: no import cycles between project modules (counting imports inside
+functions), and the model imports without Gymnasium while ``import creep_env`` still
+registers the environments."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGES = ("creep_env", "agents")
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _import_graph() -> dict[str, set[str]]:
+    """Module -> project modules it imports anywhere in its body (an import of a
+    package's attribute counts as an import of the package)."""
+    files = {_module_name(p): p for pkg in PACKAGES for p in (ROOT / pkg).rglob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for name, path in files.items():
+        deps: set[str] = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            targets: list[str] = []
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                targets = [f"{node.module}.{a.name}" for a in node.names] + [node.module]
+            for t in targets:
+                while t and t not in files:
+                    t = t.rpartition(".")[0]
+                if t and t != name and not name.startswith(t + "."):  # not its own package
+                    deps.add(t)
+        graph[name] = deps
+    return graph
+
+
+def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(m: str) -> list[str] | None:
+        state[m] = 1
+        stack.append(m)
+        for d in sorted(graph.get(m, ())):
+            if state.get(d) == 1:
+                return [*stack[stack.index(d) :], d]
+            if d not in state and (found := visit(d)):
+                return found
+        stack.pop()
+        state[m] = 2
+        return None
+
+    for m in sorted(graph):
+        if m not in state and (found := visit(m)):
+            return found
+    return None
+
+
+def test_no_import_cycles() -> None:
+    graph = _import_graph()
+    assert "creep_env.margins" in graph["creep_env.envs.fast"]  # the scan sees imports
+    cycle = _cycle(graph)
+    assert cycle is None, " -> ".join(cycle or [])
+
+
+def _run(code: str) -> str:
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    return out.stdout.strip()
+
+
+def test_model_imports_without_gymnasium() -> None:
+    code = (
+        "import sys, creep_env.gait, creep_env.margins, creep_env.oracle, creep_env.batch\n"
+        "print('gymnasium' in sys.modules)"
+    )
+    assert _run(code) == "False"
+
+
+def test_import_creep_env_registers_before_or_after_gymnasium() -> None:
+    check = "print('creep_env/CreepingGait-v0' in gym.registry)"
+    assert _run(f"import creep_env, gymnasium as gym; {check}") == "True"
+    assert _run(f"import gymnasium as gym, creep_env; {check}") == "True"
