@@ -3,7 +3,7 @@ quadruped (and n-legged) creeping gaits, after McGhee & Frank (1968).
 
 The model (``gait``, ``margins``, ``batch``, ``oracle``, ...) needs numpy and scipy
 only: importing it does not import Gymnasium. ``import creep_env`` still registers the
-environments (``creep_env.envs.register_envs``): at once if Gymnasium is already
+environments (``creep_env.envs`` registers them when imported): at once if Gymnasium is already
 imported, otherwise right after Gymnasium's own import finishes (see
 ``_register_after_gymnasium``), so ``import creep_env; gym.make(ENV_ID)`` works either
 way.
@@ -42,9 +42,9 @@ __all__ = [
 
 
 def _register() -> None:
-    from creep_env.envs import register_envs
-
-    register_envs()
+    """Import ``creep_env.envs``, which registers the ids when it runs (if it is being
+    imported right now, it registers at its end)."""
+    importlib.import_module("creep_env.envs")
 
 
 class _RegisterAfterGymnasium(importlib.abc.MetaPathFinder):

@@ -1,7 +1,8 @@
 """Gymnasium environments: ``creep_env/CreepingGait-v0`` (and its native vector form).
 
-``register_envs()`` runs when ``creep_env`` is imported, and through the
-``gymnasium.envs`` entry point, so ``gym.make("creep_env/CreepingGait-v0")`` and
+``register_envs()`` runs when this module is imported (``import creep_env`` imports it
+once Gymnasium is imported), and through the ``gymnasium.envs`` entry point, so
+``gym.make("creep_env/CreepingGait-v0")`` and
 ``gym.make("creep_env:creep_env/CreepingGait-v0")`` both work. Registration is by
 string: nothing heavy is imported until an environment is made.
 """
@@ -34,3 +35,6 @@ def register_envs() -> None:
             entry_point="creep_env.physics.env:CreepingGaitMujocoEnv",
             max_episode_steps=None,
         )
+
+
+register_envs()
