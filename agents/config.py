@@ -26,6 +26,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from creep_env.gait import MAX_LEGS
+
 __all__ = [
     "BaselineConfig",
     "ConfigError",
@@ -79,7 +81,7 @@ class EnvConfig:
         lt=1.0,
     )
     encoding: EncodingName = _f("ordered", "Action encoding: 'ordered' or 'raw'.")  # noqa: RUF009  (a field() with docs)
-    n_legs: int = _f(4, "Number of legs (even, >= 4).", ge=4)
+    n_legs: int = _f(4, "Number of legs (even, 4 to MAX_LEGS = 8).", ge=4, le=MAX_LEGS)
     kwargs: dict[str, Any] = _f(  # noqa: RUF009  (a field() with docs)
         {}, "Further keywords passed to gym.make (geometry, margin options)."
     )

@@ -16,7 +16,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
-from creep_env.gait import GaitError, GaitFormula, sequence_string
+from creep_env.gait import MAX_LEGS, GaitError, GaitFormula, sequence_string
 
 __all__ = [
     "EventOrdering",
@@ -38,6 +38,8 @@ _TABLE_I_ORDER = ("1423", "1342", "1243", "1432", "1324", "1234")
 def _check_n(n_legs: int, minimum: int = 2) -> int:
     if isinstance(n_legs, bool) or not isinstance(n_legs, int) or n_legs < minimum:
         raise GaitError(f"n_legs must be an integer >= {minimum}, got {n_legs!r}")
+    if n_legs > MAX_LEGS:
+        raise GaitError(f"n_legs = {n_legs}: at most {MAX_LEGS} legs are supported (MAX_LEGS)")
     return n_legs
 
 

@@ -17,15 +17,20 @@ import json
 import math
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 from typing import Any, Literal
 
 __all__ = [
+    "COORD_LIMIT",
     "EVENT_TOL",
+    "MAX_LEGS",
     "GaitError",
     "GaitEvent",
     "GaitFormula",
     "SupportPhase",
+    "check_leg_count",
+    "check_numbers",
     "gait_name",
     "leg_side",
     "sequence_string",
@@ -39,6 +44,17 @@ Optimal gaits are singular (a foot is placed at the instant another is lifted,
 Theorem 6), and the float arithmetic of ``(phi + beta) mod 1`` puts such events
 1e-16 apart. A support phase shorter than ``EVENT_TOL`` is treated as an instant.
 """
+
+MAX_LEGS = 8
+"""Most legs of any machine in this package (gait formulas, geometries, ``--legs``, the
+environments, configs). An n-legged machine has (n - 1)! creeping footfall sequences,
+which the oracle, ``creep table`` and the environments' optimum enumerate: 5,040 at 8
+legs, 362,880 at 10."""
+
+COORD_LIMIT = 1e6
+"""Largest absolute foot coordinate or geometry length accepted, strides. Within it the
+margins are exact to rounding (products stay below 1e12); far beyond, a cross product
+overflows and a margin would come out NaN or with the wrong sign."""
 
 GAIT_KEYS = ("beta", "gamma", "delta", "phi")
 
@@ -76,23 +92,59 @@ class GaitEvent:
     kind: Literal["touchdown", "liftoff"]
 
 
-def _as_floats(name: str, values: Any, n: int | None) -> tuple[float, ...]:
-    if isinstance(values, str | bytes) or not isinstance(values, Iterable):
-        raise GaitError(f"{name} must be a list of numbers, got {values!r}")
+def check_leg_count(n: int, what: str = "a gait") -> int:
+    """``n`` if ``3 <= n <= MAX_LEGS``, else ``GaitError`` (checked before any cost)."""
+    if n > MAX_LEGS:
+        raise GaitError(f"{what} has {n} legs; at most {MAX_LEGS} are supported (MAX_LEGS)")
+    if n < 3:
+        raise GaitError(f"{what} needs at least 3 legs, got {n}")
+    return n
+
+
+def _short(value: Any) -> str:
+    """A bounded repr of an unchecked value (for error messages)."""
+    import reprlib
+
+    r = reprlib.Repr()
+    r.maxlevel, r.maxlist, r.maxdict, r.maxstring, r.maxother = 2, 4, 4, 30, 30
+    return r.repr(value)
+
+
+def check_numbers(
+    name: str, values: Any, *, limit: float = math.inf, max_len: int = MAX_LEGS
+) -> tuple[float, ...]:
+    """``values`` as a tuple of finite floats with ``|v| <= limit``: a list or tuple of
+    at most ``max_len`` real numbers (no strings, bools or containers), else ``GaitError``."""
+    try:
+        if isinstance(values, str | bytes | Mapping | AbstractSet):
+            raise TypeError
+        size = len(values)
+        iter(values)
+    except TypeError:
+        raise GaitError(f"{name} must be a list of numbers, got {_short(values)}") from None
+    if size > max_len:
+        raise GaitError(f"{name} has {size} entries; at most {max_len} (MAX_LEGS)")
     out: list[float] = []
     for i, v in enumerate(values):
-        if isinstance(v, bool) or (not isinstance(v, int | float) and not hasattr(v, "__float__")):
-            raise GaitError(f"{name}[{i}] must be a number, got {v!r}")
+        if isinstance(v, bool) or not isinstance(v, numbers.Real):
+            raise GaitError(f"{name}[{i}] must be a number, got {_short(v)}")
         try:
             f = float(v)
         except (OverflowError, TypeError, ValueError):
-            raise GaitError(f"{name}[{i}] = {v!r} is not a finite number") from None
+            raise GaitError(f"{name}[{i}] = {_short(v)} is not a finite number") from None
         if not math.isfinite(f):
             raise GaitError(f"{name}[{i}] = {f} is not finite")
+        if abs(f) > limit:
+            raise GaitError(f"{name}[{i}] = {f:g} is outside [-{limit:g}, {limit:g}] strides")
         out.append(f)
+    return tuple(out)
+
+
+def _as_floats(name: str, values: Any, n: int | None, limit: float = math.inf) -> tuple[float, ...]:
+    out = check_numbers(name, values, limit=limit)
     if n is not None and len(out) != n:
         raise GaitError(f"{name} has {len(out)} entries, expected {n} (one per leg)")
-    return tuple(out)
+    return out
 
 
 def _phase(t: float) -> float:
@@ -103,7 +155,7 @@ def _phase(t: float) -> float:
 
 @dataclass(frozen=True, slots=True, init=False)
 class GaitFormula:
-    """Kinematic gait formula (Def. 9) of an n-legged machine, n >= 3.
+    """Kinematic gait formula (Def. 9) of an n-legged machine, 3 <= n <= ``MAX_LEGS``.
 
     Leg ``i`` is on the ground for ``t in [phi_i, phi_i + beta_i] (mod 1)`` and its
     foot is then at ``x_i(t) = gamma_i - ((t - phi_i) mod 1)``, ``y_i = delta_i``
@@ -111,8 +163,9 @@ class GaitFormula:
 
     Args:
         beta: duty factors in (0, 1], one per leg, or a single number (regular gait).
-        gamma: longitudinal foot position at touchdown, strides.
-        delta: lateral foot position, strides (positive to the left).
+        gamma: longitudinal foot position at touchdown, strides (``|gamma| <= COORD_LIMIT``).
+        delta: lateral foot position, strides, positive to the left (``|delta| <=
+            COORD_LIMIT``).
         phi: touchdown phases in [0, 1), ``phi[0] == 0``.
     """
 
@@ -128,8 +181,8 @@ class GaitFormula:
         delta: Sequence[float],
         phi: Sequence[float],
     ) -> None:
-        gamma_t = _as_floats("gamma", gamma, None)
-        delta_t = _as_floats("delta", delta, None)
+        gamma_t = _as_floats("gamma", gamma, None, COORD_LIMIT)
+        delta_t = _as_floats("delta", delta, None, COORD_LIMIT)
         phi_t = _as_floats("phi", phi, None)
         n = len(gamma_t)
         single = isinstance(beta, numbers.Real) and not isinstance(beta, bool | Iterable)
@@ -139,8 +192,7 @@ class GaitFormula:
         if len(set(lengths.values())) > 1:
             listed = ", ".join(f"{k} has {v}" for k, v in lengths.items())
             raise GaitError(f"one entry per leg is needed, but {listed}")
-        if n < 3:
-            raise GaitError(f"a gait needs at least 3 legs, got {n}")
+        check_leg_count(n)
         for i, b in enumerate(beta_t):
             if not 0.0 < b <= 1.0:
                 raise GaitError(f"beta[{i}] = {b} is outside (0, 1]")
@@ -298,6 +350,8 @@ class GaitFormula:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise GaitError(f"not valid JSON: {exc.msg} at line {exc.lineno}") from None
+        except RecursionError:
+            raise GaitError("not a gait: the JSON is nested too deeply") from None
         return cls.from_dict(data)
 
 

@@ -19,12 +19,12 @@ every beta in (3/4, 1). (One-stride workspaces are too short for the optima of
 
 from __future__ import annotations
 
-import math
+import numbers
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from creep_env.gait import GaitError
+from creep_env.gait import COORD_LIMIT, GaitError, check_leg_count, check_numbers
 
 __all__ = ["LegGeometry"]
 
@@ -34,9 +34,13 @@ class LegGeometry:
     """Foot workspaces of an n-legged machine, strides.
 
     Args:
-        hip_x: centre of each foot's workspace along the body, one per leg.
+        hip_x: centre of each foot's workspace along the body, one per leg (3 to
+            ``MAX_LEGS`` legs).
         reach: half-length of each workspace (a number for all legs, or one per leg).
         half_width: lateral distance |delta| of every foot from the centre line.
+
+    Every value must be a real number (not a string or a bool) of absolute value at
+    most ``COORD_LIMIT`` strides.
     """
 
     hip_x: tuple[float, ...]
@@ -46,32 +50,27 @@ class LegGeometry:
     def __init__(
         self, hip_x: Sequence[float], reach: float | Sequence[float], half_width: float = 0.25
     ) -> None:
-        hips = tuple(float(h) for h in hip_x)
-        n = len(hips)
-        if n < 3:
-            raise GaitError(f"a geometry needs at least 3 legs, hip_x has {n}")
-        reaches = (
-            (float(reach),) * n if isinstance(reach, int | float) else tuple(map(float, reach))
-        )
+        hips = check_numbers("hip_x", hip_x, limit=COORD_LIMIT)
+        n = check_leg_count(len(hips), "a geometry")
+        one = isinstance(reach, numbers.Real) and not isinstance(reach, bool)
+        reaches = check_numbers("reach", [reach] * n if one else reach, limit=COORD_LIMIT)
         if len(reaches) != n:
             raise GaitError(f"reach has {len(reaches)} entries, expected {n}")
-        for name, values in (("hip_x", hips), ("reach", reaches), ("half_width", (half_width,))):
-            for i, v in enumerate(values):
-                if not math.isfinite(v):
-                    raise GaitError(f"{name}[{i}] = {v} is not finite")
+        (hw,) = check_numbers("half_width", [half_width], limit=COORD_LIMIT)
         if any(r <= 0.0 for r in reaches):
             raise GaitError("every reach must be > 0")
-        if not half_width > 0.0:
-            raise GaitError(f"half_width = {half_width} must be > 0")
+        if not hw > 0.0:
+            raise GaitError(f"half_width = {hw} must be > 0")
         object.__setattr__(self, "hip_x", hips)
         object.__setattr__(self, "reach", reaches)
-        object.__setattr__(self, "half_width", float(half_width))
+        object.__setattr__(self, "half_width", hw)
 
     @classmethod
     def default(cls, n_legs: int, half_width: float = 0.25) -> LegGeometry:
         """Pairs of hips two strides apart, centred on the COG, reach one stride."""
-        if n_legs < 4 or n_legs % 2:
-            raise GaitError(f"the default geometry needs an even n_legs >= 4, got {n_legs}")
+        if isinstance(n_legs, bool) or not isinstance(n_legs, int) or n_legs < 4 or n_legs % 2:
+            raise GaitError(f"the default geometry needs an even n_legs >= 4, got {n_legs!r}")
+        check_leg_count(n_legs, "the default geometry")
         pairs = n_legs // 2
         hips = [float(pairs - 1 - 2 * k) for k in range(pairs) for _ in range(2)]
         return cls(hips, 1.0, half_width)
@@ -107,7 +106,12 @@ class LegGeometry:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> LegGeometry:
         """Inverse of ``to_dict``."""
-        unknown = sorted(set(data) - {"hip_x", "reach", "half_width"})
+        if not isinstance(data, Mapping):
+            raise GaitError(f"a geometry must be a JSON object, got {type(data).__name__}")
+        unknown = sorted(map(str, set(data) - {"hip_x", "reach", "half_width"}))
         if unknown:
             raise GaitError(f"geometry has unknown key(s) {', '.join(unknown)}")
+        missing = [k for k in ("hip_x", "reach") if k not in data]
+        if missing:
+            raise GaitError(f"geometry is missing key(s) {', '.join(missing)}")
         return cls(data["hip_x"], data["reach"], data.get("half_width", 0.25))

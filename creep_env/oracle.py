@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 
 from creep_env.enumeration import creeping_sequences, parse_sequence
-from creep_env.gait import GaitError, GaitFormula, gait_name, sequence_string
+from creep_env.gait import GaitError, GaitFormula, check_leg_count, gait_name, sequence_string
 from creep_env.geometry import LegGeometry
 
 __all__ = [
@@ -369,7 +369,7 @@ def _rank(n_legs: int, beta: float, geometry: LegGeometry | None) -> tuple[Oracl
 def _check_n(n_legs: int) -> int:
     if isinstance(n_legs, bool) or not isinstance(n_legs, int) or n_legs < 4 or n_legs % 2:
         raise GaitError(f"n_legs must be an even integer >= 4, got {n_legs!r}")
-    return n_legs
+    return check_leg_count(n_legs, "the machine")
 
 
 def rank_sequences(

@@ -15,7 +15,7 @@ from creep_env.batch import (
     batch_min_static_margin,
     gait_arrays,
 )
-from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
+from creep_env.gait import COORD_LIMIT, EVENT_TOL, GaitError, GaitFormula
 from creep_env.margins import min_longitudinal_margin, min_static_margin
 
 Array = NDArray[np.float64]
@@ -162,7 +162,7 @@ def test_mixed_rows_match_single_path() -> None:
         p[rows, j] = np.mod(lift + eps, 1.0)
     tiny = k == 7
     d[tiny, 1] = -1e-9
-    g[rng.random(size) < 0.01, 0] = 1e95
+    g[rng.random(size) < 0.01, 0] = COORD_LIMIT  # the largest coordinate a gait may have
     p[:, 0] = 0.0
     p[p >= 1.0] = 0.0
     for tol in (EVENT_TOL, 0.0, 1e-6):
@@ -187,7 +187,7 @@ def test_degenerate_sign_patterns_raise_no_warnings() -> None:
     d[:150] = 0.25
     d[150:300] = 0.0
     d[300:350, :2] = -0.25
-    g[350:360] = 1e300
+    g[350:360] = COORD_LIMIT
     g[:20, 0] = 0.0
     both_paths(b, g, d, p)
     assert_same(batch_min_static_margin(b, g, d, p), single_static(b, g, d, p))

@@ -122,6 +122,7 @@ def test_geometry_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
         (["--legs", "2"], "even number of legs"),
         (["--legs", "six"], "not an integer"),
         (["--legs", "10"], "stops at 8 legs"),
+        (["--legs", "1000000"], "stops at 8 legs"),
         (["--geometry", "/nonexistent/geo.json"], "cannot read"),
         (["--top", "-1"], "--top"),
     ],

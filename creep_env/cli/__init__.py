@@ -14,6 +14,7 @@ import importlib
 import os
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 __all__ = ["CommandError", "build_parser", "main"]
 
@@ -29,9 +30,17 @@ class CommandError(Exception):
     """A user error in a command: printed as one line, exit status 2."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose usage errors are one line (``--help`` shows the usage)."""
+
+    def error(self, message: str) -> NoReturn:
+        text = " ".join(message.split())
+        self.exit(2, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``creep`` parser with every command group that is installed."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="creep",
         description="Creeping gaits of legged machines: exact margins, the optimum, agents.",
     )

@@ -162,7 +162,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     if not args.no_figure:
         plot_gaits(task, points, out / "gait.png")
     if args.json:
-        print(json.dumps(data, indent=2))
+        print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(markdown_points(points), end="")
         print(

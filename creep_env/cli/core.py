@@ -9,7 +9,7 @@ import math
 import sys
 from typing import Any
 
-from creep_env.gait import GaitError, GaitFormula
+from creep_env.gait import MAX_LEGS, GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import interference, margin_trace
 
@@ -33,13 +33,16 @@ def json_number(x: float) -> float | str:
 
 def _read_text(source: str) -> tuple[str, str]:
     """``(text, where)`` of a file path, or of stdin for ``-``."""
-    if source == "-":
-        return sys.stdin.read(), "stdin"
+    where = "stdin" if source == "-" else source
     try:
+        if source == "-":
+            return sys.stdin.buffer.read().decode("utf-8"), where
         with open(source, encoding="utf-8") as fh:
-            return fh.read(), source
+            return fh.read(), where
     except OSError as exc:
         raise GaitError(f"cannot read {source}: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise GaitError(f"{where}: not UTF-8 text (byte {exc.start})") from None
 
 
 def read_gait(source: str) -> GaitFormula:
@@ -117,7 +120,7 @@ def _print_report(rep: dict[str, Any]) -> None:
 def _cmd_margin(args: argparse.Namespace) -> int:
     rep = gait_report(read_gait(args.file))
     if args.json:
-        print(json.dumps(rep, indent=2))
+        print(json.dumps(rep, indent=2, allow_nan=False))
     else:
         _print_report(rep)
     return 0
@@ -125,7 +128,6 @@ def _cmd_margin(args: argparse.Namespace) -> int:
 
 # ------------------------------------------------------------------- table
 _TABLE_BETAS = (0.8, 0.85, 0.9, 0.95)
-_MAX_TABLE_LEGS = 8
 
 
 def parse_beta(text: str) -> float:
@@ -142,17 +144,14 @@ def parse_beta(text: str) -> float:
 def _parse_legs(text: str | None, geometry: LegGeometry | None) -> int:
     if text is None:
         return geometry.n_legs if geometry is not None else 4
-    try:
-        n = int(text)
-    except ValueError:
-        raise GaitError(f"--legs {text!r} is not an integer") from None
+    digits = text.strip().lstrip("+-")
+    if not digits.isdigit():
+        raise GaitError(f"--legs {text!r} is not an integer")
+    if len(digits) > 3 or int(text) > MAX_LEGS:  # before any cost: no huge int, no (n-1)!
+        raise GaitError(f"--legs {text}: the table stops at {MAX_LEGS} legs (MAX_LEGS)")
+    n = int(text)
     if n < 4 or n % 2:
         raise GaitError(f"--legs {n}: the table needs an even number of legs >= 4")
-    if n > _MAX_TABLE_LEGS:
-        raise GaitError(
-            f"--legs {n}: {math.factorial(n - 1)} sequences; the table stops at "
-            f"{_MAX_TABLE_LEGS} legs"
-        )
     if geometry is not None and geometry.n_legs != n:
         raise GaitError(f"--legs {n} but the geometry has {geometry.n_legs} legs")
     return n
@@ -165,11 +164,8 @@ def read_geometry(source: str) -> LegGeometry:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise GaitError(f"{where}: not valid JSON: {exc.msg} at line {exc.lineno}") from None
-    if not isinstance(data, dict):
-        raise GaitError(f"{where}: a geometry must be a JSON object, got {type(data).__name__}")
-    missing = [k for k in ("hip_x", "reach") if k not in data]
-    if missing:
-        raise GaitError(f"{where}: geometry is missing key(s) {', '.join(missing)}")
+    except RecursionError:
+        raise GaitError(f"{where}: not a geometry: the JSON is nested too deeply") from None
     try:
         return LegGeometry.from_dict(data)
     except (TypeError, ValueError) as exc:
@@ -304,7 +300,7 @@ def _cmd_table(args: argparse.Namespace) -> int:
         raise GaitError(f"--top {top} must be >= 0")
     rep = table_report(n, betas, geometry)
     if args.json:
-        print(json.dumps(rep, indent=2))
+        print(json.dumps(rep, indent=2, allow_nan=False))
     else:
         _print_table(rep, top or None)
     return 0

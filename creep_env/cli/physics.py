@@ -54,7 +54,7 @@ def _cmd_probe(args: argparse.Namespace) -> int:
         raise GaitError(f"--t {args.t} is not finite")
     res = probe(gait, args.t, _spec(args, gait), hold_s=_positive("--hold", args.hold))
     if args.json:
-        print(json.dumps(res.to_dict(), indent=2))
+        print(json.dumps(res.to_dict(), indent=2, allow_nan=False))
         return 0
     verdict = "stable" if res.stable else "NOT stable"
     print(f"t = {res.t:.6f}: {verdict} (Definition 3, {res.hold_s:g} s of gravity)")
@@ -116,7 +116,7 @@ def _run_walk(args: argparse.Namespace, video: str | None) -> int:
         )  # fmt: skip
         written = str(path)
     if args.json:
-        print(json.dumps(_walk_dict(res, written), indent=2))
+        print(json.dumps(_walk_dict(res, written), indent=2, allow_nan=False))
     else:
         _print_walk(res, written)
     return 0

@@ -60,7 +60,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
-from creep_env.gait import GaitFormula
+from creep_env.gait import MAX_LEGS, GaitFormula
 from creep_env.geometry import LegGeometry
 
 __all__ = [
@@ -546,6 +546,8 @@ def check_n_legs(n_legs: Any) -> int:
         raise ValueError(f"n_legs must be an int, got {n_legs!r}")
     if n_legs < 4 or n_legs % 2:
         raise ValueError(f"n_legs = {n_legs} must be an even number >= 4 (legs come in pairs)")
+    if n_legs > MAX_LEGS:
+        raise ValueError(f"n_legs = {n_legs}: at most {MAX_LEGS} legs are supported (MAX_LEGS)")
     return int(n_legs)
 
 
