@@ -64,11 +64,24 @@ def test_walk_reports_tipping(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert rep["min_margin_longitudinal"] < 0.0
 
 
+def test_walk_says_unstable_in_words_without_a_tip(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from creep_env.oracle import optimise_sequence
+
+    gait = optimise_sequence("1432", 0.99).gait  # margin -0.01: rocks, does not fall
+    assert gait is not None
+    path = _gait_file(tmp_path, gait.to_json())
+    assert main(["walk", path, "--cycles", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "NOT statically stable" in out and "TIPPED" not in out
+
+
 def test_walk_text_and_render_gif(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _gait_file(tmp_path, eq78_gait(0.9).to_json())
     assert main(["walk", path, "--cycles", "1"]) == 0
     out = capsys.readouterr().out
-    assert "walked without tipping" in out and "distance" in out
+    assert "statically stable throughout" in out and "distance" in out
     gif = tmp_path / "crawl.gif"
     argv = ["render", path, "--out", str(gif), "--cycles", "0.25", "--width", "96"]
     try:

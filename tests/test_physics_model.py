@@ -31,7 +31,7 @@ def _standing(n_legs: int) -> Machine:
 def test_model_builds_and_stands_on_every_foot(n_legs: int) -> None:
     machine = _standing(n_legs)
     m = machine.model
-    assert m.nu == 3 * n_legs  # x, y, z servo per leg
+    assert m.nu == 6 * n_legs  # x, y, z servo per leg, and a feed-forward force each
     assert m.nv == 6 + 3 * n_legs  # free body + three slides per leg
     assert sorted(machine.contact_points()) == list(range(1, n_legs + 1))
     assert machine.tilt() < 1e-3

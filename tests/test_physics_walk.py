@@ -11,9 +11,11 @@ if importlib.util.find_spec("mujoco") is None:
 
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.margins import min_longitudinal_margin, min_static_margin
+from creep_env.oracle import optimise_sequence
 from creep_env.paper import eq78_gait
 from creep_env.physics.cases import GAIT_1324
-from creep_env.physics.walk import walk
+from creep_env.physics.model import Machine, MachineSpec
+from creep_env.physics.walk import EVENT_GUARD, walk
 
 pytestmark = pytest.mark.physics
 
@@ -21,21 +23,48 @@ pytestmark = pytest.mark.physics
 def test_optimal_crawl_walks_several_cycles_without_tipping() -> None:
     gait = eq78_gait(0.9)  # Eq. 78: margin beta - 3/4 = 0.15 strides
     res = walk(gait, 3.0)
-    assert not res.tipped
+    assert not res.tipped and res.stable
     assert res.cycles == pytest.approx(3.0)
     assert res.distance_strides == pytest.approx(3.0, abs=0.02)  # one stride per cycle
     assert res.max_tilt_rad < 2e-3
     assert res.support_agreement == 1.0
-    # measured minima: the exact ones, plus what the 30 ms event guard skips (0.0075)
-    assert 0.15 <= res.min_margin_longitudinal <= 0.15 + 0.0075 + 0.002
+    # measured minima: the exact ones, plus what the event guard skips
+    assert 0.15 - 1e-3 <= res.min_margin_longitudinal <= 0.15 + EVENT_GUARD + 1e-3
     exact_static = min_static_margin(gait)
-    assert exact_static <= res.min_margin_static <= exact_static + 0.0075 + 0.002
+    assert exact_static - 1e-3 <= res.min_margin_static <= exact_static + EVENT_GUARD + 1e-3
+
+
+@pytest.mark.parametrize(
+    ("sequence", "beta"), [("1423", 0.95), ("1342", 0.97), ("1243", 0.99), ("1423", 0.76)]
+)
+def test_optimal_gaits_hold_their_margin_at_two_seconds_per_cycle(
+    sequence: str, beta: float
+) -> None:
+    # the LP optimum of `creep table`: singular (feet exchanged at one instant), short
+    # swings at high beta (20 ms at beta = 0.99); soft touchdowns keep it quasi-static
+    gait = optimise_sequence(sequence, beta).gait
+    assert gait is not None
+    kin = min_longitudinal_margin(gait)
+    res = walk(gait, 1.0, machine=Machine(MachineSpec.for_legs(4)), period_s=2.0)
+    assert res.stable, res
+    assert abs(res.min_margin_longitudinal - kin) <= 0.01
+    assert res.max_tilt_rad < 3e-3
+
+
+def test_a_slightly_negative_margin_is_unstable_even_without_a_tip() -> None:
+    # 1432 at beta = 0.99: margin beta - 1 = -0.01 for a moment each cycle; the body
+    # rocks but does not fall, and the walk still says unstable
+    gait = optimise_sequence("1432", 0.99).gait
+    assert gait is not None
+    res = walk(gait, 1.0, period_s=4.0)
+    assert res.min_margin_longitudinal < 0.0
+    assert not res.stable
 
 
 def test_sequence_1324_tips() -> None:
     assert min_longitudinal_margin(GAIT_1324) < 0.0  # Table I: beta - 1 at best
     res = walk(GAIT_1324, 3.0)
-    assert res.tipped
+    assert res.tipped and not res.stable
     assert res.tip_time is not None and res.tip_time < 1.0
     assert res.min_margin_longitudinal < 0.0
     assert res.distance_strides < 1.0

@@ -75,7 +75,15 @@ def _cmd_probe(args: argparse.Namespace) -> int:
 
 
 def _print_walk(res: Any, video: str | None) -> None:
-    state = "TIPPED" if res.tipped else "walked without tipping"
+    if res.tipped:
+        state = "TIPPED: unstable"
+    elif res.stable:
+        state = "statically stable throughout (walked without tipping)"
+    else:
+        state = (
+            "NOT statically stable: the measured margin went negative (the COG left the "
+            "support pattern), although the body did not tip over"
+        )
     print(f"{res.cycles:g} cycles of {res.period_s:g} s: {state}")
     if res.tipped:
         print(f"  tipped at t                   {res.tip_time:.4f} cycles")

@@ -124,6 +124,16 @@ class MachineSpec:
         """Mass of one foot, kg."""
         return 1e-4 * self.body_mass_kg if self.foot_mass_kg is None else self.foot_mass_kg
 
+    @property
+    def servo_damping(self) -> float:
+        """Velocity gain of the leg servos, N s/m: ``leg_damping_ratio`` times critical
+        damping of the body's mass on three legs."""
+        return (
+            self.leg_damping_ratio
+            * 2.0
+            * math.sqrt(self.leg_stiffness_n_per_m * self.body_mass_kg / 3.0)
+        )
+
     def hip_positions_m(self) -> npt.NDArray[np.float64]:
         """``(n, 2)`` hip positions ``(x, y)`` in the body frame, metres."""
         g = self.geometry
@@ -149,7 +159,7 @@ def build_mjcf(spec: MachineSpec) -> str:
     iyy = m / 3.0 * (half_len**2 + half_th**2)
     izz = m / 3.0 * (half_len**2 + half_wid**2)
     # critical damping of the body's mass on three legs
-    kv = spec.leg_damping_ratio * 2.0 * math.sqrt(spec.leg_stiffness_n_per_m * m / 3.0)
+    kv = spec.servo_damping
     leg_drop = spec.body_height_m - spec.foot_radius_m
     reach = max(g.reach) * lam
 
@@ -224,6 +234,7 @@ def build_mjcf(spec: MachineSpec) -> str:
     )
     ET.SubElement(torso, "site", name="cog", size=_fmt(0.01), rgba="1 0.8 0 1")
     actuators = ET.SubElement(root, "actuator")
+    feedforward: list[str] = []
     for i, (hx, hy) in enumerate(hips):
         leg = i + 1
         ET.SubElement(
@@ -264,6 +275,7 @@ def build_mjcf(spec: MachineSpec) -> str:
                 kp=_fmt(spec.leg_stiffness_n_per_m),
                 kv=_fmt(kv),
             )
+            feedforward.append(f"leg{leg}_{axis}")
         ET.SubElement(
             foot,
             "geom",
@@ -274,6 +286,8 @@ def build_mjcf(spec: MachineSpec) -> str:
             rgba="0.1 0.1 0.35 1" if leg % 2 else "0.45 0.1 0.45 1",
             contype=str(_FOOT_GROUP),
         )
+    for joint in feedforward:  # after the servos: ctrl[3n:] are the feed-forward forces
+        ET.SubElement(actuators, "motor", name=f"{joint}_ff", joint=joint)
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")
 
@@ -340,9 +354,44 @@ class Machine:
         body_frame = feet + lift
         return np.asarray(body_frame - self._foot_origin, dtype=np.float64)
 
-    def set_foot_targets(self, feet: npt.NDArray[np.float64]) -> None:
-        """Command every foot to ``feet`` (``(n, 3)``, body frame, see the class)."""
-        self.data.ctrl[:] = self._joint_targets(np.asarray(feet, dtype=np.float64)).reshape(-1)
+    def set_foot_targets(
+        self,
+        feet: npt.NDArray[np.float64],
+        velocity: npt.NDArray[np.float64] | None = None,
+        acceleration: npt.NDArray[np.float64] | None = None,
+    ) -> None:
+        """Command every foot to ``feet`` (``(n, 3)``, body frame, see the class).
+
+        ``velocity`` (m/s) and ``acceleration`` (m/s^2) of the targets, when given,
+        are fed forward: each joint gets the force ``kv v + (armature + foot mass) a``
+        besides its servo's ``kp (q* - q) - kv q'``, so a foot follows a moving target
+        without lag (a servo alone trails a target moving at ``v`` by ``kv v / kp``).
+        """
+        n3 = 3 * self.n_legs
+        self.data.ctrl[:n3] = self._joint_targets(np.asarray(feet, dtype=np.float64)).reshape(-1)
+        ff = np.zeros(n3)
+        if velocity is not None:
+            ff += self.spec.servo_damping * np.asarray(velocity, dtype=np.float64).reshape(-1)
+        if acceleration is not None:
+            inertia = self.model.dof_armature[self._leg_dof.reshape(-1)] + self.spec.foot_mass
+            ff += inertia * np.asarray(acceleration, dtype=np.float64).reshape(-1)
+        self.data.ctrl[n3:] = ff
+
+    @property
+    def timestep_s(self) -> float:
+        """The current simulation time step, seconds."""
+        return float(self.model.opt.timestep)
+
+    def set_timestep(self, dt: float) -> None:
+        """Use the time step ``dt`` (at most ``spec.timestep_s``), with the leg joints'
+        armature scaled by ``(dt / spec.timestep_s)^2``: the servos stay as stable as
+        at the nominal step (their period in steps is unchanged) while the legs get
+        lighter, so that short swings are followed closely and land softly."""
+        if not (math.isfinite(dt) and 0.0 < dt <= self.spec.timestep_s):
+            raise GaitError(f"dt = {dt} must be in (0, {self.spec.timestep_s}] seconds")
+        scale = (dt / self.spec.timestep_s) ** 2
+        self.model.opt.timestep = dt
+        self.model.dof_armature[self._leg_dof.reshape(-1)] = self.spec.leg_armature_kg * scale
 
     def pose(self, feet: npt.NDArray[np.float64]) -> None:
         """Reset to a level, motionless body at ``body_height_m`` above the origin
@@ -353,7 +402,21 @@ class Machine:
         q = self._joint_targets(np.asarray(feet, dtype=np.float64))
         self.data.qpos[self._leg_qpos.reshape(-1)] = q.reshape(-1)
         self.data.qvel[:] = 0.0
-        self.data.ctrl[:] = q.reshape(-1)
+        self.data.ctrl[:] = 0.0
+        self.data.ctrl[: q.size] = q.reshape(-1)
+        mujoco.mj_forward(self.model, self.data)
+
+    def launch(self, body_velocity_x: float, foot_velocity: npt.NDArray[np.float64]) -> None:
+        """Give the (level, resting) body the forward velocity ``body_velocity_x`` (m/s,
+        along its x axis) and the feet the body-frame velocities ``foot_velocity``
+        (``(n, 3)``, m/s), in one instant. A foot on the floor moving back at
+        ``body_velocity_x`` stays at rest over the ground, so no contact is disturbed:
+        a walk starts at its steady speed, without the push of an acceleration."""
+        mat = self.data.xmat[self.torso_id].reshape(3, 3)
+        self.data.qvel[0:3] = mat[:, 0] * body_velocity_x
+        self.data.qvel[3:6] = 0.0
+        fv = np.asarray(foot_velocity, dtype=np.float64).reshape(-1)
+        self.data.qvel[self._leg_dof.reshape(-1)] = fv
         mujoco.mj_forward(self.model, self.data)
 
     def step(self, n_steps: int = 1) -> None:
@@ -389,17 +452,23 @@ class Machine:
         These are MuJoCo's foot-floor contacts (``data.contact``, which has a contact
         only where the surfaces meet); several contacts of one foot are averaged.
         """
-        points: dict[int, list[npt.NDArray[np.float64]]] = {}
+        sums: dict[int, tuple[npt.NDArray[np.float64], int]] = {}
         d = self.data
+        floor = self.floor_geom
         for k in range(d.ncon):
             con = d.contact[k]
             g1, g2 = int(con.geom1), int(con.geom2)
-            other = g2 if g1 == self.floor_geom else g1 if g2 == self.floor_geom else -1
+            other = g2 if g1 == floor else g1 if g2 == floor else -1
             leg = self._leg_of_geom.get(other)
             if leg is None:
                 continue
-            points.setdefault(leg, []).append(np.array(con.pos, dtype=np.float64))
-        return {leg: np.mean(pts, axis=0) for leg, pts in sorted(points.items())}
+            pos = np.array(con.pos, dtype=np.float64)
+            if leg in sums:
+                total, count = sums[leg]
+                sums[leg] = (total + pos, count + 1)
+            else:
+                sums[leg] = (pos, 1)
+        return {leg: total / count for leg, (total, count) in sorted(sums.items())}
 
     def body_touches_floor(self) -> bool:
         """Whether the body box itself touches the floor (the machine has fallen)."""
@@ -429,13 +498,28 @@ class Machine:
         return math.atan2(float(mat[3]), float(mat[0]))
 
     # ------------------------------------------------------------------ margins
+    def support_points(self) -> dict[int, npt.NDArray[np.float64]]:
+        """``{leg: (x, y, z)}``: the measured support pattern's vertices, metres: every
+        foot within ``CONTACT_GAP_M`` of the floor, at its MuJoCo contact point if it has
+        one, else at its lowest point (an unloaded foot of a four-footed stance that
+        hovers microns above the floor still supports the machine the moment it rocks)."""
+        points = self.contact_points()
+        feet = self.foot_positions()
+        for leg in self.feet_on_floor():
+            if leg not in points:
+                p = feet[leg - 1].copy()
+                p[2] -= self.spec.foot_radius_m
+                points[leg] = p
+        return dict(sorted(points.items()))
+
     def support_points_strides(self) -> dict[int, tuple[float, float]]:
-        """``{leg: (x, y)}`` of the measured contact points, strides, in the frame of
-        Def. 7: origin at the COG projection, x along the body's heading."""
+        """``{leg: (x, y)}`` of the measured support pattern (``support_points``),
+        strides, in the frame of Def. 7: origin at the COG projection, x along the
+        body's heading."""
         com = self.com_projection()
         c, s = math.cos(self.heading()), math.sin(self.heading())
         out: dict[int, tuple[float, float]] = {}
-        for leg, p in self.contact_points().items():
+        for leg, p in self.support_points().items():
             dx, dy = p[0] - com[0], p[1] - com[1]
             out[leg] = (
                 (c * dx + s * dy) / self.spec.stride_m,

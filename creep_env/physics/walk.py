@@ -9,7 +9,7 @@ carried forward and placed at its next touchdown point. A cycle lasts
 ``period_s`` seconds (several seconds: slow enough for the motion to be
 quasi-static, as the paper's stability analysis assumes).
 
-Measured along the way, every ``sample_s`` seconds: the body tilt, and the
+Measured along the way, every ``SAMPLE`` cycles: the body tilt, and the
 longitudinal and static margins of the support pattern formed by MuJoCo's
 foot-floor contacts around the machine's centre of mass (strides). The minimum
 margins skip the samples within ``EVENT_GUARD_S`` of a touchdown or lift-off of
@@ -30,11 +30,22 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from creep_env.gait import GaitError, GaitFormula
+from creep_env.margins import longitudinal_margin, static_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.probe import TILT_LIMIT_RAD
-from creep_env.physics.trajectory import foot_targets
+from creep_env.physics.trajectory import foot_motion
 
-__all__ = ["AFTER_TIP_S", "EVENT_GUARD_S", "PERIOD_S", "SAMPLE_S", "SETTLE_S", "WalkResult", "walk"]
+__all__ = [
+    "AFTER_TIP_S",
+    "EVENT_GUARD",
+    "PERIOD_S",
+    "SAMPLE",
+    "SETTLE_S",
+    "SWING_STEPS",
+    "WalkResult",
+    "start_time",
+    "walk",
+]
 
 PERIOD_S = 4.0
 """Default duration of one gait cycle, seconds (one stride per cycle)."""
@@ -42,11 +53,19 @@ PERIOD_S = 4.0
 SETTLE_S = 0.25
 """Time the machine stands in its t = 0 pose before it starts walking, seconds."""
 
-SAMPLE_S = 0.01
-"""Interval between measurements of tilt and margins, seconds."""
+SAMPLE = 0.001
+"""Interval between measurements of tilt and margins, cycles (4 ms at 4 s a cycle)."""
 
-EVENT_GUARD_S = 0.03
-"""Samples this close (seconds) to an event of the gait formula are not measured."""
+SWING_STEPS = 50
+"""A swing lasts at least this many time steps: for short swings (high duty factors,
+short periods) the time step shrinks below ``MachineSpec.timestep_s``, so that the
+servos follow the fast feet and put them down at rest."""
+
+EVENT_GUARD = 0.005
+"""Samples this close (cycles) to an event of the gait formula are not measured: a
+foot takes a few milliseconds to load or unload. The guard scales with the period:
+the COG moves about one stride per cycle against the feet, so skipping
+``EVENT_GUARD`` cycles hides at most ``EVENT_GUARD`` strides of margin."""
 
 AFTER_TIP_S = 1.0
 """How long a rollout continues after the machine tipped (to film the fall)."""
@@ -72,7 +91,8 @@ class WalkResult:
     """Minimum measured static margin (Def. 4), away from the events."""
     tipped: bool
     tip_time: float | None
-    """Gait time (cycles) at which the machine tipped, or None."""
+    """Gait time at which the machine tipped (cycles, the formula's clock; a walk
+    starts at ``start_time(gait)``), or None."""
     tip_margin_longitudinal: float | None
     """Longitudinal margin measured when the tip was detected (no event guard), or None."""
     tip_margin_static: float | None
@@ -81,6 +101,14 @@ class WalkResult:
     """Fraction of the measured samples at which the feet on the floor were the gait's."""
     sim_time_s: float
     wall_time_s: float
+
+    @property
+    def stable(self) -> bool:
+        """Statically stable throughout: the machine did not tip and the measured
+        longitudinal margin never went below zero (the COG's projection stayed inside
+        the measured support pattern, Theorem 1). A negative measured margin is
+        unstable however little the body tilted."""
+        return not self.tipped and self.min_margin_longitudinal > 0.0
 
     @property
     def real_time_factor(self) -> float:
@@ -102,6 +130,7 @@ class WalkResult:
             "min_margin_longitudinal": num(self.min_margin_longitudinal),
             "min_margin_static": num(self.min_margin_static),
             "tipped": self.tipped,
+            "stable": self.stable,
             "tip_time": self.tip_time,
             "tip_margin_longitudinal": None
             if self.tip_margin_longitudinal is None
@@ -116,6 +145,18 @@ class WalkResult:
         }
 
 
+def start_time(gait: GaitFormula) -> float:
+    """Gait time (cycles, in [0, 1)) at which a walk starts: the middle of the longest
+    interval without a touchdown or lift-off, so the machine is launched (and its
+    tip time counted) from a settled support pattern, far from any event."""
+    times = sorted({e.time % 1.0 for e in gait.events()})
+    if not times:
+        return 0.0
+    gaps = [(times[(i + 1) % len(times)] - a) % 1.0 or 1.0 for i, a in enumerate(times)]
+    i = max(range(len(times)), key=lambda j: gaps[j])
+    return (times[i] + 0.5 * gaps[i]) % 1.0
+
+
 def walk(
     gait: GaitFormula,
     cycles: float = 3.0,
@@ -123,7 +164,7 @@ def walk(
     *,
     machine: Machine | None = None,
     period_s: float = PERIOD_S,
-    sample_s: float = SAMPLE_S,
+    sample: float = SAMPLE,
     tilt_limit_rad: float = TILT_LIMIT_RAD,
     on_frame: FrameCallback | None = None,
     frame_s: float = 1.0 / 30.0,
@@ -140,39 +181,69 @@ def walk(
     spec = machine.spec
     if machine.n_legs != gait.n_legs:
         raise GaitError(f"the machine has {machine.n_legs} legs, the gait {gait.n_legs}")
-    for name, value in (("cycles", cycles), ("period_s", period_s), ("sample_s", sample_s)):
+    for name, value in (("cycles", cycles), ("period_s", period_s), ("sample", sample)):
         if not (math.isfinite(value) and value > 0.0):
             raise GaitError(f"{name} = {value} must be a positive number")
-    dt = spec.timestep_s
-    lam, lift = spec.stride_m, spec.lift_height_m
+    swings = [(1.0 - b) * period_s for b in gait.beta if b < 1.0]
+    dt = min([spec.timestep_s, *(sw / SWING_STEPS for sw in swings)])
     wall0 = time.perf_counter()
+    machine.set_timestep(dt)
+    try:
+        return _walk(
+            gait, cycles, machine, period_s, dt, sample * period_s, tilt_limit_rad, on_frame,
+            frame_s, stop_on_tip, wall0,
+        )  # fmt: skip
+    finally:
+        machine.set_timestep(spec.timestep_s)
 
-    machine.pose(foot_targets(gait, 0.0, lam, lift))
+
+def _walk(
+    gait: GaitFormula,
+    cycles: float,
+    machine: Machine,
+    period_s: float,
+    dt: float,
+    sample_s: float,
+    tilt_limit_rad: float,
+    on_frame: FrameCallback | None,
+    frame_s: float,
+    stop_on_tip: bool,
+    wall0: float,
+) -> WalkResult:
+    lam, lift = machine.spec.stride_m, machine.spec.lift_height_m
+    t0 = start_time(gait)
+    machine.pose(foot_motion(gait, t0, lam, lift, period_s)[0])
     settle_steps = round(SETTLE_S / dt)
     frame_every = max(1, round(frame_s / dt))
     for k in range(settle_steps):
         machine.step()
         if on_frame is not None and k % frame_every == 0:
-            on_frame(machine, 0.0)
+            on_frame(machine, t0)
     start = machine.body_position()
     heading0 = machine.heading()
+    # a flying start: body and feet at their walking velocities (see Machine.launch)
+    machine.launch(lam / period_s, foot_motion(gait, t0, lam, lift, period_s)[1])
 
-    n_steps = round(cycles * period_s / dt)
     sample_every = max(1, round(sample_s / dt))
-    tail_steps = round(AFTER_TIP_S / dt) if on_frame is not None else 0
+    tail_s = AFTER_TIP_S if on_frame is not None else 0.0
+    # the guard never hides more than a fifth of the shortest swing
+    guard = min([EVENT_GUARD, *(0.2 * (1.0 - b) for b in gait.beta if b < 1.0)])
     events = [e.time for e in gait.events()]
     max_tilt = machine.tilt()
     min_lon = math.inf
     min_sta = math.inf
     matched = 0
     samples = 0
-    tip_step: int | None = None
+    tip_t: float | None = None
     tip_margins: tuple[float, float] | None = None
+    stop_s = math.inf  # simulated walking time at which to stop (after a tip)
     k = 0
-    while k < n_steps:
+    t = 0.0
+    n_steps = round(cycles * period_s / dt)
+    while k < n_steps and k * dt < stop_s:
         k += 1
-        t = k * dt / period_s
-        machine.set_foot_targets(foot_targets(gait, t, lam, lift))
+        t = t0 + k * dt / period_s
+        machine.set_foot_targets(*foot_motion(gait, t, lam, lift, period_s))
         machine.step()
         if on_frame is not None and k % frame_every == 0:
             on_frame(machine, t)
@@ -180,34 +251,35 @@ def walk(
             continue
         tilt = machine.tilt()
         max_tilt = max(max_tilt, tilt)
-        if tip_step is None:
+        if tip_t is None:
             phase = t % 1.0
             near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
-            if near * period_s >= EVENT_GUARD_S:
+            if near >= guard:
                 samples += 1
-                contacts = machine.contact_points()
-                matched += tuple(contacts) == gait.support(phase)
-                lon, sta = machine.measured_margins()
+                support = machine.support_points_strides()
+                matched += tuple(support) == gait.support(phase)
+                pts = list(support.values())
+                lon, sta = longitudinal_margin(pts), static_margin(pts)
                 min_lon = min(min_lon, lon)
                 min_sta = min(min_sta, sta)
             if tilt > tilt_limit_rad or machine.body_touches_floor():
-                tip_step = k
+                tip_t = t
                 tip_margins = machine.measured_margins()
                 if stop_on_tip:
-                    n_steps = min(n_steps, k + tail_steps)
+                    stop_s = k * dt + tail_s
     end = machine.body_position()
     c, s = math.cos(heading0), math.sin(heading0)
     distance = c * (end[0] - start[0]) + s * (end[1] - start[1])
     return WalkResult(
-        cycles=k * dt / period_s,
+        cycles=t - t0,
         period_s=period_s,
         distance_m=float(distance),
         distance_strides=float(distance / lam),
         max_tilt_rad=max_tilt,
         min_margin_longitudinal=float(min_lon),
         min_margin_static=float(min_sta),
-        tipped=tip_step is not None,
-        tip_time=None if tip_step is None else tip_step * dt / period_s,
+        tipped=tip_t is not None,
+        tip_time=tip_t,
         tip_margin_longitudinal=None if tip_margins is None else float(tip_margins[0]),
         tip_margin_static=None if tip_margins is None else float(tip_margins[1]),
         support_agreement=matched / samples if samples else 0.0,
