@@ -11,7 +11,7 @@ STAMP := $(VENV)/.installed-$(shell cat pyproject.toml constraints.txt | cksum |
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -c constraints.txt -e ".[train,physics,ray,dev]"
+	$(BIN)/pip install --quiet -c constraints.txt -e ".[train,physics,ray,zoo,video,dev]"
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 

@@ -25,6 +25,7 @@ from creep_env.margins import (
     min_longitudinal_margin,
     min_static_margin,
 )
+from creep_env.scores import score
 
 __version__ = "0.1.0"
 
@@ -38,6 +39,7 @@ __all__ = [
     "margin_trace",
     "min_longitudinal_margin",
     "min_static_margin",
+    "score",
 ]
 
 
