@@ -26,8 +26,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from creep_env.gait import MAX_LEGS
-
 __all__ = [
     "BaselineConfig",
     "ConfigError",
@@ -63,6 +61,10 @@ def _f(default: Any, doc: str, **checks: Any) -> Any:
 
 
 EncodingName = Literal["ordered", "raw"]
+ENV_ID = "creep_env/CreepingGait-v0"
+"""The environment whose settings ``creep_env.spec.TaskSpec`` checks."""
+_ENV_KEYS = ("beta", "beta_range", "encoding", "n_legs")
+"""Settings with their own key in the env section (the others go in env.kwargs)."""
 Algo = Literal["ppo", "random", "cma", "oracle"]
 
 
@@ -70,18 +72,16 @@ Algo = Literal["ppo", "random", "cma", "oracle"]
 class EnvConfig:
     """The environment ``creep_env/CreepingGait-v0`` and its keywords."""
 
-    id: str = _f("creep_env/CreepingGait-v0", "Gymnasium id of the environment.")
+    id: str = _f(ENV_ID, "Gymnasium id of the environment.")
     beta: float | None = _f(
-        0.9, "Fixed duty factor (3/4 < beta < 1); null when beta_range is set.", gt=0.75, lt=1.0
+        0.9, "Fixed duty factor (checked by the env's TaskSpec); null when beta_range is set."
     )
     beta_range: tuple[float, float] | None = _f(
         None,
         "Contextual task: beta drawn uniformly from [lo, hi] each episode (observed).",
-        gt=0.75,
-        lt=1.0,
     )
     encoding: EncodingName = _f("ordered", "Action encoding: 'ordered' or 'raw'.")  # noqa: RUF009  (a field() with docs)
-    n_legs: int = _f(4, "Number of legs (even, 4 to MAX_LEGS = 8).", ge=4, le=MAX_LEGS)
+    n_legs: int = _f(4, "Number of legs (even, 4 to MAX_LEGS = 8).")
     kwargs: dict[str, Any] = _f(  # noqa: RUF009  (a field() with docs)
         {}, "Further keywords passed to gym.make (geometry, margin options)."
     )
@@ -349,6 +349,25 @@ def _build(cls: type[Any], data: Mapping[str, Any], prefix: str, source: str) ->
     return cls(**kwargs)
 
 
+def _check_env(cfg: ExperimentConfig, source: str) -> None:
+    """The env section, checked by the environment's own ``TaskSpec`` (its ranges are
+    written there only); the error names the key of the setting at fault."""
+    from creep_env.spec import SettingError, TaskSpec
+
+    if cfg.env.id != ENV_ID:
+        return  # another environment checks its own keywords when it is made
+    try:
+        TaskSpec.from_kwargs(cfg.env_kwargs(), who="env")
+    except SettingError as exc:
+        key = exc.setting.partition("[")[0]
+        if key == "beta" and cfg.env.beta_range is not None:
+            key = "beta_range"
+        path = f"env.{key}" if key in _ENV_KEYS else "env.kwargs"
+        raise ConfigError(f"{_where(path, source)}: {exc}") from None
+    except ValueError as exc:  # an unknown key in env.kwargs
+        raise ConfigError(f"{_where('env.kwargs', source)}: {exc}") from None
+
+
 def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
     env = cfg.env
     if (env.beta is None) == (env.beta_range is None):
@@ -356,12 +375,7 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
             f"{_where('env.beta', source)}: set exactly one of env.beta and env.beta_range "
             "(use env.beta: null with a range)"
         )
-    if env.beta_range is not None and not env.beta_range[0] < env.beta_range[1]:
-        raise ConfigError(
-            f"{_where('env.beta_range', source)}: lo must be < hi, got {list(env.beta_range)}"
-        )
-    if env.n_legs % 2:
-        raise ConfigError(f"{_where('env.n_legs', source)}: must be even, got {env.n_legs}")
+    _check_env(cfg, source)
     rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
     if cfg.algo == "ppo" and rollout % cfg.ppo.batch_size:
         raise ConfigError(

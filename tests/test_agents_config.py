@@ -72,9 +72,6 @@ def test_wrong_type_names_key_and_file(tmp_path: Path, text: str, key: str) -> N
     ("text", "key"),
     [
         ("total_steps: 0\n", "total_steps"),
-        ("env:\n  beta: 0.7\n", "env.beta"),
-        ("env:\n  beta: 1.0\n", "env.beta"),
-        ("env:\n  beta_range: [0.7, 0.9]\n", "env.beta_range"),
         ("ppo:\n  learning_rate: -1e-3\n", "ppo.learning_rate"),
         ("ppo:\n  gamma: 1.5\n", "ppo.gamma"),
         ("eval:\n  success_fraction: 0\n", "eval.success_fraction"),
@@ -86,6 +83,24 @@ def test_out_of_range_names_key_and_file(tmp_path: Path, text: str, key: str) ->
         load_config(p)
     assert f"key '{key}'" in str(err.value) and "out of range" in str(err.value)
     assert str(p) in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "key", "why"),
+    [
+        ("env:\n  beta: 0.7\n", "env.beta", "creeping threshold"),
+        ("env:\n  beta: 1.5\n", "env.beta", r"must be in \(0, 1\]"),
+        ("env:\n  beta_range: [0.7, 0.9]\n", "env.beta_range", "creeping threshold"),
+        ("env:\n  n_legs: 5\n", "env.n_legs", "even number"),
+    ],
+)
+def test_env_settings_are_checked_by_the_env_spec(
+    tmp_path: Path, text: str, key: str, why: str
+) -> None:
+    p = write(tmp_path, text)
+    with pytest.raises(ConfigError, match=why) as err:
+        load_config(p)
+    assert f"key '{key}'" in str(err.value) and str(p) in str(err.value)
 
 
 def test_yaml_exponents_and_underscores_are_numbers(tmp_path: Path) -> None:
@@ -105,7 +120,7 @@ def test_consistency_checks(tmp_path: Path) -> None:
         load_config(write(tmp_path, "ppo:\n  n_envs: 10\n  n_steps: 1\n  batch_size: 4\n"))
     with pytest.raises(ConfigError, match=r"exactly one of env\.beta and env\.beta_range"):
         load_config(write(tmp_path, "env:\n  beta: null\n", "c.yaml"))
-    with pytest.raises(ConfigError, match=r"lo must be < hi"):
+    with pytest.raises(ConfigError, match=r"env\.beta_range.*empty or inverted"):
         load_config(write(tmp_path, "env:\n  beta_range: [0.9, 0.8]\n", "d.yaml"))
     with pytest.raises(ConfigError, match=r"needs a fixed env\.beta"):
         load_config(write(tmp_path, "algo: cma\nenv:\n  beta_range: [0.8, 0.9]\n", "e.yaml"))

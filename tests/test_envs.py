@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import dataclasses
 import importlib.util
 import inspect
 import json
@@ -23,6 +24,7 @@ from creep_env.envs.creeping_gait import CreepingGaitEnv
 from creep_env.envs.encodings import make_encoding
 from creep_env.envs.fast import evaluate
 from creep_env.geometry import LegGeometry
+from creep_env.spec import TaskSpec
 
 INFO_KEYS = {
     "beta",
@@ -489,19 +491,21 @@ def test_docstring_action_tables_match_encodings(encoding: str) -> None:
     assert enc.action_space.low.min() == -1.0 and enc.action_space.high.max() == 1.0
 
 
-def test_docstring_arguments_table_matches_signature() -> None:
+def test_docstring_arguments_table_matches_the_spec_and_signature() -> None:
     doc = inspect.getdoc(CreepingGaitEnv) or ""
     rows = _table(doc, "| Parameter")
     params = inspect.signature(CreepingGaitEnv.__init__, eval_str=True).parameters
-    names = [p for p in params if p != "self"]
-    assert [r[0] for r in rows] == names
+    hints = typing.get_type_hints(TaskSpec)
+    settings = {f.name: (f.default, hints[f.name]) for f in dataclasses.fields(TaskSpec)}
+    settings["render_mode"] = (params["render_mode"].default, params["render_mode"].annotation)
+    assert [p for p in params if p != "self"] == ["render_mode", "settings"]
+    assert [r[0] for r in rows] == list(settings)
     for name, typ, default, _ in rows:
-        p = params[name]
-        assert p.default == ast.literal_eval(default)
-        annotation = p.annotation
+        value, annotation = settings[name]
+        assert value == ast.literal_eval(default)
         if typ == "str" and typing.get_origin(annotation) is typing.Literal:
             assert all(isinstance(a, str) for a in typing.get_args(annotation))
-            assert p.default in typing.get_args(annotation)
+            assert value in typing.get_args(annotation)
         else:
             documented = eval(typ.replace("\\|", "|"), {"LegGeometry": LegGeometry})
             assert documented == annotation, name

@@ -103,15 +103,21 @@ def test_docstring_tables_match_the_spaces() -> None:
     env.close()
 
 
-def test_arguments_table_is_the_signature() -> None:
+def test_arguments_table_is_the_signature_and_the_spec() -> None:
+    import dataclasses
     import inspect
+
+    from creep_env.physics.env import SPEC_EXCLUDED
+    from creep_env.spec import TaskSpec
 
     doc = CreepingGaitMujocoEnv.__doc__ or ""
     table = doc[doc.index("## Arguments") : doc.index("## Version History")]
     rows = [line.split("|")[1:4] for line in table.splitlines() if line.strip().startswith("| ")]
-    documented = {name.strip(): default.strip() for name, _, default in rows[1:]}
+    documented = {name.strip(): default.strip() for name, _, default in rows[2:]}
     params = inspect.signature(CreepingGaitMujocoEnv.__init__).parameters
-    actual = {k: p.default for k, p in params.items() if k != "self"}
+    fields = dataclasses.fields(TaskSpec)
+    actual = {f.name: f.default for f in fields if f.name not in SPEC_EXCLUDED}
+    actual.update({k: p.default for k, p in params.items() if k not in ("self", "settings")})
     assert set(documented) == set(actual)
     for name, default in actual.items():
         shown = f'"{default}"' if isinstance(default, str) else repr(default)

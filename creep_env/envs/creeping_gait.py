@@ -4,44 +4,26 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Any, Literal, SupportsFloat
+from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from creep_env.envs.encodings import (
-    DEFAULT_SNAP_TOL,
-    ENCODINGS,
-    Encoding,
-    OrderedEncoding,
-    check_geometry,
-    check_n_legs,
-    make_encoding,
-)
+from creep_env.envs.encodings import Encoding, OrderedEncoding, make_encoding
 from creep_env.envs.fast import Evaluator, OrderedEvaluator
 from creep_env.gait import GaitFormula, gait_name, sequence_string
-from creep_env.geometry import LegGeometry
+from creep_env.spec import RewardKind, TaskSpec, arguments_table, check_beta, check_geometry
 
-__all__ = ["CreepingGaitEnv", "GaitTask", "RewardKind"]
-
-RewardKind = Literal["longitudinal", "static"]
-REWARD_KINDS: tuple[str, ...] = ("longitudinal", "static")
-DEFAULT_BETA = 0.9
-DEFAULT_MARGIN_FLOOR = -1.0
-"""Reward floor, strides: patterns that do not straddle the x axis have margin -inf."""
+__all__ = ["ARGUMENTS_TABLE", "CreepingGaitEnv", "GaitTask", "RewardKind"]
 
 ObsArray = NDArray[np.float32]
 
-
-def _finite_float(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise ValueError(f"{name} must be a number, got {value!r}")
-    f = float(value)
-    if not math.isfinite(f):
-        raise ValueError(f"{name} = {f} must be finite")
-    return f
+_RENDER_ROW = ("render_mode", "str \\| None", "None", '"rgb_array" or "ansi"')
+ARGUMENTS_TABLE = arguments_table(extra=[_RENDER_ROW])
+"""The Arguments table of ``CreepingGaitEnv`` (its docstring and docs/environment.md
+show it; a test keeps them equal)."""
 
 
 _isfinite = math.isfinite
@@ -67,100 +49,46 @@ class GaitTask:
     """Everything the single and the vector environment share: validated settings, the
     encoding, the context distribution, optima (cached) and the reward of one gait.
 
-    The arguments are those of ``CreepingGaitEnv`` (see its Arguments table), except
-    that ``static_info=None`` (the default here) follows ``full_info``.
+    Built from a ``TaskSpec``, or from its keywords (those of ``CreepingGaitEnv``, see
+    its Arguments table), where an omitted ``static_info`` follows ``full_info``.
     """
 
-    def __init__(
-        self,
-        *,
-        beta: float = DEFAULT_BETA,
-        beta_range: tuple[float, float] | None = None,
-        n_legs: int = 4,
-        encoding: str = "ordered",
-        geometry: LegGeometry | None = None,
-        reward: RewardKind = "longitudinal",
-        margin_floor: float = DEFAULT_MARGIN_FLOOR,
-        stride_length: float | None = None,
-        snap_tol: float = DEFAULT_SNAP_TOL,
-        full_info: bool = True,
-        static_info: bool | None = None,
-    ) -> None:
-        self.n_legs = check_n_legs(n_legs)
-        if encoding not in ENCODINGS:
-            raise ValueError(f"unknown encoding {encoding!r}; choose one of {', '.join(ENCODINGS)}")
-        self.beta = _finite_float("beta", beta)
-        if not 0.0 < self.beta <= 1.0:
-            raise ValueError(f"beta = {self.beta} must be in (0, 1] (a duty factor)")
-        if beta_range is None:
-            self.beta_range: tuple[float, float] | None = None
-            lo = hi = self.beta
-        else:
-            try:
-                lo_raw, hi_raw = beta_range
-            except (TypeError, ValueError):
-                raise ValueError(
-                    f"beta_range must be a pair (lo, hi), got {beta_range!r}"
-                ) from None
-            lo, hi = _finite_float("beta_range[0]", lo_raw), _finite_float("beta_range[1]", hi_raw)
-            if not lo < hi:
-                raise ValueError(
-                    f"beta_range = ({lo}, {hi}) is empty or inverted; need lo < hi "
-                    "(for a fixed duty factor pass beta= instead)"
-                )
-            if not (lo > 0.0 and hi <= 1.0):
-                raise ValueError(f"beta_range = ({lo}, {hi}) must lie in (0, 1]")
-            self.beta_range = (lo, hi)
-        self.beta_low, self.beta_high = lo, hi
-        self.creeping_threshold = 1.0 - 1.0 / self.n_legs
-        if encoding == "ordered" and lo < self.creeping_threshold:
-            raise ValueError(
-                f"the ordered encoding builds creeping gaits, which need beta >= 1 - 1/n = "
-                f"{self.creeping_threshold:g} (Eq. 35-37); got beta {lo}. Use "
-                "encoding='raw' for lower duty factors"
-            )
-        if reward not in REWARD_KINDS:
-            raise ValueError(f"reward = {reward!r}; choose one of {', '.join(REWARD_KINDS)}")
-        self.reward_kind: RewardKind = reward
-        self.margin_floor = _finite_float("margin_floor", margin_floor)
-        if self.margin_floor > 0.0:
-            raise ValueError(f"margin_floor = {self.margin_floor} must be <= 0 (strides)")
-        if stride_length is None:
-            self.stride_length: float | None = None
-            self.scale = 1.0
-        else:
-            self.stride_length = _finite_float("stride_length", stride_length)
-            if not self.stride_length > 0.0:
-                raise ValueError(f"stride_length = {self.stride_length} must be > 0")
-            self.scale = self.stride_length
-        if geometry is not None and not isinstance(geometry, LegGeometry):
-            raise ValueError(f"geometry must be a LegGeometry, got {type(geometry).__name__}")
-        self.geometry = LegGeometry.default(self.n_legs) if geometry is None else geometry
-        if self.geometry.n_legs != self.n_legs:
-            raise ValueError(f"geometry has {self.geometry.n_legs} legs but n_legs = {self.n_legs}")
-        check_geometry(self.geometry, hi)
-        if not isinstance(full_info, bool):
-            raise ValueError(f"full_info must be a bool, got {full_info!r}")
-        self.full_info = full_info
-        if static_info is None:
-            static_info = full_info
-        elif not isinstance(static_info, bool):
-            raise ValueError(f"static_info must be a bool, got {static_info!r}")
-        self.static_info = static_info
-        self.want_static = static_info or reward == "static"
+    def __init__(self, spec: TaskSpec | None = None, **settings: Any) -> None:
+        if spec is None:
+            settings.setdefault("static_info", settings.get("full_info", True))
+            spec = TaskSpec.from_kwargs(settings)
+        elif settings:
+            raise ValueError("GaitTask takes a TaskSpec or keywords, not both")
+        self.spec = spec
+        """The validated settings (``creep_env.spec.TaskSpec``)."""
+        self.n_legs = spec.n_legs
+        self.beta = spec.beta
+        self.beta_range = spec.beta_range
+        self.beta_low, self.beta_high = spec.beta_low, spec.beta_high
+        self.creeping_threshold = spec.creeping_threshold
+        self.reward_kind: RewardKind = spec.reward
+        self.margin_floor = spec.margin_floor
+        self.stride_length = spec.stride_length
+        self.scale = 1.0 if spec.stride_length is None else spec.stride_length
+        self.geometry = spec.leg_geometry
+        self.full_info = spec.full_info
+        self.static_info = spec.static_info
+        self.want_static = spec.static_info or spec.reward == "static"
         """Whether each step computes the static margin (a convex hull per phase end)."""
-        self.encoding_name = encoding
+        self.encoding_name = spec.encoding
         self.encoding: Encoding = make_encoding(
-            encoding, self.n_legs, self.geometry, snap_tol=snap_tol
+            spec.encoding, self.n_legs, self.geometry, snap_tol=spec.snap_tol
         )
         self._crawl_form = _table_i_forms()["1423"]
-        self.closed_form = self.eq38_fits(hi)
+        self.closed_form = self.eq38_fits(self.beta_high)
         """Quadruped whose workspaces hold an Eq. 38 crawl at every beta of the task: the
         optimum is Table I's ``beta - 3/4`` (no LP)."""
-        self._static_reward = reward == "static"
+        self._static_reward = spec.reward == "static"
         self._delta = self.encoding.delta
         self._evaluator = Evaluator(self.encoding.delta)
-        self._ordered = OrderedEvaluator(self.encoding.delta) if encoding == "ordered" else None
+        self._ordered = (
+            OrderedEvaluator(self.encoding.delta) if spec.encoding == "ordered" else None
+        )
         self._order_seq: dict[tuple[int, ...], str] = {}
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
         self._table_i: dict[tuple[str, float], float | None] = {}
@@ -199,14 +127,7 @@ class GaitTask:
 
     def check_beta(self, value: Any) -> float:
         """A duty factor passed in ``reset(options={"beta": ...})``."""
-        b = _finite_float("options['beta']", value)
-        if not 0.0 < b <= 1.0:
-            raise ValueError(f"options['beta'] = {b} must be in (0, 1]")
-        if self.encoding_name == "ordered" and b < self.creeping_threshold:
-            raise ValueError(
-                f"options['beta'] = {b} is below the creeping threshold "
-                f"{self.creeping_threshold:g} of the ordered encoding"
-            )
+        b = check_beta(self.spec, value, "options['beta']")
         if b > self.beta_high:
             check_geometry(self.geometry, b)
         return b
@@ -555,10 +476,10 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     ## Arguments
 
     | Parameter | Type | Default | Description |
-    |-----------|------|---------|-------------|
+    | --- | --- | --- | --- |
     | beta | float | 0.9 | duty factor in (0, 1] |
     | beta_range | tuple[float, float] \| None | None | draw beta from U(lo, hi) per episode |
-    | n_legs | int | 4 | number of legs, even, >= 4 |
+    | n_legs | int | 4 | number of legs, even, 4 to 8 |
     | encoding | str | "ordered" | action encoding: "ordered" or "raw" |
     | geometry | LegGeometry \| None | None | foot workspaces; None: LegGeometry.default(n_legs) |
     | reward | str | "longitudinal" | margin: "longitudinal" (Def. 10), "static" (Def. 4) |
@@ -582,37 +503,9 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 1}  # noqa: RUF012
 
-    def __init__(
-        self,
-        *,
-        beta: float = DEFAULT_BETA,
-        beta_range: tuple[float, float] | None = None,
-        n_legs: int = 4,
-        encoding: str = "ordered",
-        geometry: LegGeometry | None = None,
-        reward: RewardKind = "longitudinal",
-        margin_floor: float = DEFAULT_MARGIN_FLOOR,
-        stride_length: float | None = None,
-        snap_tol: float = DEFAULT_SNAP_TOL,
-        full_info: bool = True,
-        static_info: bool = False,
-        render_mode: str | None = None,
-    ) -> None:
-        if not isinstance(static_info, bool):
-            raise ValueError(f"static_info must be a bool, got {static_info!r}")
-        self.task = GaitTask(
-            beta=beta,
-            beta_range=beta_range,
-            n_legs=n_legs,
-            encoding=encoding,
-            geometry=geometry,
-            reward=reward,
-            margin_floor=margin_floor,
-            stride_length=stride_length,
-            snap_tol=snap_tol,
-            full_info=full_info,
-            static_info=static_info,
-        )
+    def __init__(self, *, render_mode: str | None = None, **settings: Any) -> None:
+        """Keywords: the settings of ``creep_env.spec.TaskSpec`` (see Arguments)."""
+        self.task = GaitTask(TaskSpec.from_kwargs(settings, who="CreepingGait-v0"))
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode = {render_mode!r}; choose one of "

@@ -60,8 +60,9 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
-from creep_env.gait import MAX_LEGS, GaitFormula
+from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
+from creep_env.spec import DEFAULT_SNAP_TOL, check_n_legs, check_snap_tol
 
 __all__ = [
     "DEFAULT_SNAP_TOL",
@@ -76,8 +77,6 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 GaitArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
 
-DEFAULT_SNAP_TOL = 1e-6
-"""Raw encoding: touchdowns this close (cycles) to another leg's lift-off are snapped to it."""
 
 _BELOW_ONE = math.nextafter(1.0, 0.0)
 _isfinite = math.isfinite
@@ -96,28 +95,6 @@ def _wrap_array(x: FloatArray) -> FloatArray:
     r: FloatArray = x - np.floor(x)
     r[r >= 1.0] = 0.0
     return r
-
-
-def check_geometry(geometry: LegGeometry, beta_max: float) -> None:
-    """Raise ``ValueError`` unless every stroke of length ``beta_max`` fits its workspace
-    and same-side neighbours' workspaces are disjoint along x (no interference)."""
-    n = geometry.n_legs
-    for leg in range(1, n + 1):
-        lo, hi = geometry.workspace(leg)
-        if hi - lo < beta_max:
-            raise ValueError(
-                f"leg {leg}'s workspace [{lo}, {hi}] is shorter than the stroke "
-                f"beta = {beta_max} strides; use a geometry with reach >= beta/2"
-            )
-    for leg in range(1, n - 1):
-        front_lo = geometry.workspace(leg)[0]
-        hind_hi = geometry.workspace(leg + 2)[1]
-        if hind_hi > front_lo:
-            raise ValueError(
-                f"workspaces of legs {leg} and {leg + 2} (same side) overlap along x "
-                f"({hind_hi} > {front_lo}); the feet could interfere (Eq. 50-51): use "
-                "disjoint workspaces"
-            )
 
 
 class Encoding(ABC):
@@ -395,9 +372,7 @@ class RawEncoding(Encoding):
     def __init__(
         self, n_legs: int, geometry: LegGeometry, snap_tol: float = DEFAULT_SNAP_TOL
     ) -> None:
-        if not (math.isfinite(snap_tol) and 0.0 <= snap_tol < 0.25):
-            raise ValueError(f"snap_tol = {snap_tol} must be in [0, 0.25) cycles")
-        self.snap_tol = float(snap_tol)
+        self.snap_tol = check_snap_tol(snap_tol)
         super().__init__(n_legs, geometry)
 
     def _dim(self) -> int:
@@ -538,17 +513,6 @@ def make_encoding(
     if name == "raw":
         return RawEncoding(n_legs, geo, snap_tol)
     return OrderedEncoding(n_legs, geo)
-
-
-def check_n_legs(n_legs: Any) -> int:
-    """``n_legs`` if it is an even int >= 4, else ``ValueError``."""
-    if isinstance(n_legs, bool) or not isinstance(n_legs, int | np.integer):
-        raise ValueError(f"n_legs must be an int, got {n_legs!r}")
-    if n_legs < 4 or n_legs % 2:
-        raise ValueError(f"n_legs = {n_legs} must be an even number >= 4 (legs come in pairs)")
-    if n_legs > MAX_LEGS:
-        raise ValueError(f"n_legs = {n_legs}: at most {MAX_LEGS} legs are supported (MAX_LEGS)")
-    return int(n_legs)
 
 
 def sequence_legs_batch(phi: FloatArray) -> NDArray[np.intp]:

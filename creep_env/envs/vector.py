@@ -51,12 +51,12 @@ from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
 from creep_env.batch import batch_min_longitudinal_margin
-from creep_env.envs.creeping_gait import DEFAULT_BETA, DEFAULT_MARGIN_FLOOR, GaitTask, RewardKind
-from creep_env.envs.encodings import DEFAULT_SNAP_TOL, OrderedEncoding, sequence_legs_batch
+from creep_env.envs.creeping_gait import GaitTask
+from creep_env.envs.encodings import OrderedEncoding, sequence_legs_batch
 from creep_env.envs.fast_batch import OrderedBatchEvaluator
 from creep_env.gait import GaitFormula
-from creep_env.geometry import LegGeometry
 from creep_env.margins import min_static_margin
+from creep_env.spec import TaskSpec
 
 __all__ = ["CreepingGaitVectorEnv"]
 
@@ -68,8 +68,10 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
 
     Args:
         num_envs: number of sub-environments N >= 1.
-        full_info: add the per-env info dicts of the single environment (slow).
-        **others: the keywords of ``CreepingGaitEnv`` (no ``render_mode``).
+        full_info: add the per-env info dicts of the single environment (slow); their
+            ``margin_static`` is computed too (``static_info`` follows ``full_info``).
+        **settings: the other settings of ``CreepingGaitEnv`` (``creep_env.spec.TaskSpec``;
+            no ``static_info``, no ``render_mode``).
     """
 
     metadata: dict[str, Any] = {  # noqa: RUF012
@@ -81,34 +83,18 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         self,
         num_envs: int = 1,
         *,
-        beta: float = DEFAULT_BETA,
-        beta_range: tuple[float, float] | None = None,
-        n_legs: int = 4,
-        encoding: str = "ordered",
-        geometry: LegGeometry | None = None,
-        reward: RewardKind = "longitudinal",
-        margin_floor: float = DEFAULT_MARGIN_FLOOR,
-        stride_length: float | None = None,
-        snap_tol: float = DEFAULT_SNAP_TOL,
         full_info: bool = False,
         render_mode: str | None = None,
+        **settings: Any,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
         if render_mode is not None:
             raise ValueError("the vector environment does not render; use the single env")
-        self.task = GaitTask(
-            beta=beta,
-            beta_range=beta_range,
-            n_legs=n_legs,
-            encoding=encoding,
-            geometry=geometry,
-            reward=reward,
-            margin_floor=margin_floor,
-            stride_length=stride_length,
-            snap_tol=snap_tol,
-            full_info=full_info,
-        )
+        who = "the vector CreepingGait-v0"
+        spec = TaskSpec.from_kwargs(settings, exclude=("full_info", "static_info"), who=who)
+        spec = spec.replace(full_info=full_info, static_info=full_info)
+        self.task = GaitTask(spec)
         self.full_info = full_info
         self.num_envs = num_envs
         self.render_mode = None

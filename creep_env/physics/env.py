@@ -9,19 +9,32 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from creep_env.envs.creeping_gait import DEFAULT_BETA, DEFAULT_MARGIN_FLOOR, GaitTask, RewardKind
-from creep_env.envs.encodings import DEFAULT_SNAP_TOL
+from creep_env.envs.creeping_gait import GaitTask
 from creep_env.gait import GaitFormula
-from creep_env.geometry import LegGeometry
 from creep_env.margins import min_longitudinal_margin, min_static_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.trajectory import foot_targets
 from creep_env.physics.walk import PERIOD_S, WalkResult, walk
+from creep_env.spec import TaskSpec, arguments_table
 
 __all__ = ["CreepingGaitMujocoEnv"]
 
 DEFAULT_CYCLES = 1.0
 DEFAULT_STRIDE_M = 0.4
+SPEC_EXCLUDED = ("stride_length", "full_info", "static_info")
+"""Settings of ``creep_env.spec.TaskSpec`` this environment does not take."""
+ARGUMENTS_TABLE = arguments_table(
+    exclude=SPEC_EXCLUDED,
+    extra=[
+        ("cycles", "float", repr(DEFAULT_CYCLES), "gait cycles walked per episode"),
+        ("period_s", "float", repr(PERIOD_S), "duration of one cycle, seconds"),
+        ("stride_m", "float", repr(DEFAULT_STRIDE_M), "the machine's stride, metres"),
+        ("render_mode", "str \\| None", "None", '"rgb_array" (a MuJoCo frame)'),
+        ("width", "int", "640", "frame width, pixels"),
+        ("height", "int", "480", "frame height, pixels"),
+    ],
+)
+"""The Arguments table of ``CreepingGaitMujocoEnv`` (a test compares its docstring)."""
 
 ObsArray = NDArray[np.float32]
 
@@ -92,25 +105,25 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Arguments
 
-    | Parameter    | Type               | Default        | Description                        |
-    |--------------|--------------------|----------------|------------------------------------|
-    | beta         | float              | 0.9            | duty factor, in (0, 1]             |
-    | beta_range   | (float, float)     | None           | draw beta from (lo, hi) per episode |
-    | n_legs       | int                | 4              | even number of legs >= 4           |
-    | encoding     | str                | "ordered"      | "ordered" or "raw" actions         |
-    | geometry     | LegGeometry        | None           | workspaces, strides (None: default) |
-    | reward       | str                | "longitudinal" | "longitudinal" or "static" margin  |
-    | margin_floor | float              | -1.0           | reward floor, strides (<= 0)       |
-    | snap_tol     | float              | 1e-06          | raw encoding snap tolerance, cycles |
-    | cycles       | float              | 1.0            | gait cycles walked per episode     |
-    | period_s     | float              | 4.0            | duration of one cycle, seconds     |
-    | stride_m     | float              | 0.4            | the machine's stride, metres       |
-    | render_mode  | str                | None           | "rgb_array" (a MuJoCo frame)       |
-    | width        | int                | 640            | frame width, pixels                |
-    | height       | int                | 480            | frame height, pixels               |
+    | Parameter | Type | Default | Description |
+    | --- | --- | --- | --- |
+    | beta | float | 0.9 | duty factor in (0, 1] |
+    | beta_range | tuple[float, float] \| None | None | draw beta from U(lo, hi) per episode |
+    | n_legs | int | 4 | number of legs, even, 4 to 8 |
+    | encoding | str | "ordered" | action encoding: "ordered" or "raw" |
+    | geometry | LegGeometry \| None | None | foot workspaces; None: LegGeometry.default(n_legs) |
+    | reward | str | "longitudinal" | margin: "longitudinal" (Def. 10), "static" (Def. 4) |
+    | margin_floor | float | -1.0 | reward floor, strides (<= 0) |
+    | snap_tol | float | 1e-06 | raw encoding: snap tolerance, cycles (0: off) |
+    | cycles | float | 1.0 | gait cycles walked per episode |
+    | period_s | float | 4.0 | duration of one cycle, seconds |
+    | stride_m | float | 0.4 | the machine's stride, metres |
+    | render_mode | str \| None | None | "rgb_array" (a MuJoCo frame) |
+    | width | int | 640 | frame width, pixels |
+    | height | int | 480 | frame height, pixels |
 
-    ``beta_range``, ``geometry`` and ``render_mode`` may be None; ``geometry=None``
-    is ``LegGeometry.default(n_legs)``.
+    The settings are those of CreepingGait-v0 (``creep_env.spec.TaskSpec``) without
+    ``stride_length``, ``full_info`` and ``static_info``.
 
     ## Version History
 
@@ -122,32 +135,16 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     def __init__(
         self,
         *,
-        beta: float = DEFAULT_BETA,
-        beta_range: tuple[float, float] | None = None,
-        n_legs: int = 4,
-        encoding: str = "ordered",
-        geometry: LegGeometry | None = None,
-        reward: RewardKind = "longitudinal",
-        margin_floor: float = DEFAULT_MARGIN_FLOOR,
-        snap_tol: float = DEFAULT_SNAP_TOL,
         cycles: float = DEFAULT_CYCLES,
         period_s: float = PERIOD_S,
         stride_m: float = DEFAULT_STRIDE_M,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
+        **settings: Any,
     ) -> None:
-        self.task = GaitTask(
-            beta=beta,
-            beta_range=beta_range,
-            n_legs=n_legs,
-            encoding=encoding,
-            geometry=geometry,
-            reward=reward,
-            margin_floor=margin_floor,
-            snap_tol=snap_tol,
-            full_info=False,
-        )
+        spec = TaskSpec.from_kwargs(settings, exclude=SPEC_EXCLUDED, who="CreepingGaitMujoco-v0")
+        self.task = GaitTask(spec.replace(full_info=False, static_info=False))
         for name, value in (("cycles", cycles), ("period_s", period_s), ("stride_m", stride_m)):
             if isinstance(value, bool) or not isinstance(value, int | float):
                 raise ValueError(f"{name} must be a number, got {value!r}")
