@@ -166,15 +166,16 @@ def check_n_legs(n_legs: Any) -> int:
     """``n_legs`` if it is an even int in ``[4, MAX_LEGS]``, else ``ValueError``."""
     if isinstance(n_legs, bool) or not isinstance(n_legs, numbers.Integral):
         raise SettingError("n_legs", f"n_legs must be an int, got {n_legs!r}")
-    if n_legs < 4 or n_legs % 2:
+    n = int(n_legs)
+    if n < 4 or n % 2:
         raise SettingError(
             "n_legs", f"n_legs = {n_legs} must be an even number >= 4 (legs come in pairs)"
         )
-    if n_legs > MAX_LEGS:
+    if n > MAX_LEGS:
         raise SettingError(
             "n_legs", f"n_legs = {n_legs}: at most {MAX_LEGS} legs are supported (MAX_LEGS)"
         )
-    return int(n_legs)
+    return n
 
 
 def check_geometry(geometry: LegGeometry, beta_max: float) -> None:
