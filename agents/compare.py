@@ -2,17 +2,18 @@
 
 Runs are grouped by configuration: (config name, algorithm, encoding, duty factor or
 range); the seeds of a group are its samples. Per group the table gives the success
-rate (deterministic gait is the crawl 1423 with margin >= 99% of beta - 3/4 at every
-evaluation beta), the margin reached as a fraction of the optimum (mean, standard
-deviation and worst over seeds), the env steps and the wall time at which the
-learning curve first met the success criterion (median and range over the seeds that
-did), and the sequences that failed runs settled in.
+rate (the deterministic gait is one of the oracle's best sequences for the run's legs
+and body, the crawl 1423 for the quadruped, with margin >= 99% of the optimum at every
+evaluation beta; ``agents.evaluate``), the margin reached as a fraction of the optimum
+(mean, standard deviation and worst over seeds), the env steps and the wall time at
+which the learning curve first met the success criterion (median and range over the
+seeds that did), and the sequences that failed runs settled in.
 
 Outputs in ``out``: ``compare.md``, ``compare.json``, ``runs.csv`` (a row per run),
-``curves.csv`` (every learning-curve row), ``margin_vs_beta.png`` (Table I's
-six lines and every learned point) and ``learning_curves.png`` (worst margin / optimum
-against env steps: median over seeds and the range between the 25th and 75th
-percentiles, one panel per duty factor).
+``curves.csv`` (every learning-curve row), ``margin_vs_beta.png`` (Table I's six lines,
+or for other than four legs the oracle's optimum, and every learned point) and
+``learning_curves.png`` (worst margin / optimum against env steps: median over seeds
+and the range between the 25th and 75th percentiles, one panel per duty factor).
 """
 
 from __future__ import annotations
@@ -41,6 +42,11 @@ class RunRecord:
     curve: list[dict[str, str]]
     variant: str = ""
     """The settings that tell this run's configuration from others of the same name."""
+
+    @property
+    def n_legs(self) -> int:
+        """Number of legs of the run's environment."""
+        return int(self.config["env"].get("n_legs", 4))
 
     @property
     def group_key(self) -> GroupKey:
@@ -268,7 +274,11 @@ def _label(key: GroupKey) -> str:
 
 
 def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
-    """Table I's six lines and every run's evaluated points."""
+    """Table I's six lines (quadrupeds) or the oracle's optimum (other morphologies) and
+    every run's evaluated points."""
+    if any(r.n_legs != 4 for r in runs):
+        _plot_margin_vs_beta_oracle(runs, path)
+        return
     import matplotlib
 
     matplotlib.use("Agg")
@@ -289,20 +299,7 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
         if seq in styles:
             c, ls = styles[seq]
             ax.plot(b, [form(x) for x in b], color=c, ls=ls, lw=1.2, label=f"Table I {names[seq]}")
-    methods = sorted({r.group_key[:4] for r in runs})  # one colour per method, any beta
-    markers = "o^sDvP*X"
-    for k, method in enumerate(methods):
-        pts = [p for r in runs if r.group_key[:4] == method for p in r.evaluation["points"]]
-        jitter = (k - (len(methods) - 1) / 2) * min(0.0015, 0.012 / max(len(methods), 1))
-        ax.scatter(
-            [p["beta"] + jitter for p in pts],
-            [_FLOOR if p["margin"] is None else max(p["margin"], _FLOOR) for p in pts],
-            s=14,
-            marker=markers[k % len(markers)],
-            alpha=0.6,
-            label=_label((*method, "")),
-            zorder=3,
-        )
+    _scatter_points(ax, runs, _FLOOR)
     ax.set_xlim(0.75, 1.0)
     ax.set_ylim(_FLOOR - 0.02, 0.27)
     ax.axhline(0.0, color="0.8", lw=0.8)
@@ -319,6 +316,90 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
     plt.close(fig)
 
 
+def _scatter_points(ax: Any, runs: Sequence[RunRecord], floor: float) -> None:
+    methods = sorted({r.group_key[:4] for r in runs})  # one colour per method, any beta
+    markers = "o^sDvP*X"
+    for k, method in enumerate(methods):
+        pts = [p for r in runs if r.group_key[:4] == method for p in r.evaluation["points"]]
+        jitter = (k - (len(methods) - 1) / 2) * min(0.0015, 0.012 / max(len(methods), 1))
+        ax.scatter(
+            [p["beta"] + jitter for p in pts],
+            [floor if p["margin"] is None else max(p["margin"], floor) for p in pts],
+            s=14,
+            marker=markers[k % len(markers)],
+            alpha=0.6,
+            label=_label((*method, "")),
+            zorder=3,
+        )
+
+
+_DENSE_CURVE_MAX_SEQUENCES = 120
+"""Draw the oracle's optimum on a dense beta grid when a morphology has at most this many
+creeping sequences (hexapods: 120 LPs per beta); above it (octopods: 5040) only at the
+evaluated betas, from the optima stored in the runs."""
+
+
+def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
+    """The oracle's best margin against beta for every (legs, body) among the runs, its
+    best sequences named, and every run's evaluated points."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from agents.config import config_from_dict
+    from agents.evaluate import make_task, oracle_best
+
+    fig, ax = plt.subplots(figsize=(8.0, 5.0))
+    bodies: dict[tuple[int, Any], list[RunRecord]] = defaultdict(list)
+    for r in runs:
+        task = make_task(config_from_dict(r.config, str(r.run_dir / "config.yaml")))
+        bodies[(task.n_legs, task.geometry)].append(r)
+    lows, highs = [], []
+    for (n, geometry), rs in sorted(bodies.items(), key=lambda kv: kv[0][0]):
+        lo = 1.0 - 1.0 / n
+        if math.factorial(n - 1) <= _DENSE_CURVE_MAX_SEQUENCES:
+            grid = [float(x) for x in np.linspace(lo, 0.99, 25)]
+            answers = [oracle_best(n, geometry, b) for b in grid]
+            xs = [b for b, a in zip(grid, answers, strict=True) if a.margin is not None]
+            ys = [a.margin for a in answers if a.margin is not None]
+            seqs = sorted({q for a in answers for q in a.sequences})
+        else:
+            stored = sorted(
+                {
+                    (float(p["beta"]), float(p["optimum"]))
+                    for r in rs
+                    for p in r.evaluation["points"]
+                }
+            )
+            xs = [b for b, _ in stored]
+            ys = [m for _, m in stored]
+            seqs = sorted(
+                {q for r in rs for p in r.evaluation["points"] for q in p.get("best_sequences", [])}
+            )
+        shown = ", ".join(seqs[:4]) + (f" + {len(seqs) - 4} more" if len(seqs) > 4 else "")
+        ax.plot(xs, ys, "k-" if n == 6 else "k--", lw=1.2, marker="." if len(xs) < 25 else None,
+                label=f"oracle, {n} legs: {shown}")  # fmt: skip
+        lows.append(min(ys))
+        highs.append(max(ys))
+    floor = round(min(lows) - 0.5, 1)
+    _scatter_points(ax, runs, floor)
+    ax.set_xlim(min(1.0 - 1.0 / n for n, _ in bodies) - 0.01, 1.0)
+    ax.set_ylim(floor - 0.02, max(highs) + 0.05)
+    ax.set_xlabel("duty factor β")
+    ax.set_ylabel("minimum longitudinal margin (strides)")
+    ax.set_title(
+        "Learned gaits against the oracle's optimum (deterministic policy, every seed)\n"
+        f"margins below {floor:g} (or -inf) are drawn at {floor:g}",
+        fontsize=10,
+    )
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
 def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
     """Worst margin / optimum against env steps: median and interquartile band per group."""
     import matplotlib
@@ -327,6 +408,7 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
+    quadrupeds = all(r.n_legs == 4 for r in runs)
     panels = sorted({r.group_key[4] for r in runs})
     ncol = min(len(panels), 3)
     nrow = math.ceil(len(panels) / ncol)
@@ -360,7 +442,7 @@ def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
         ax.set_ylim(-1.05, 1.05)
         ax.set_title(f"β = {beta}", fontsize=9)
         ax.set_xlabel("env steps")
-        ax.set_ylabel("margin / (β − 3/4), worst β")
+        ax.set_ylabel("margin / (β − 3/4), worst β" if quadrupeds else "margin / optimum, worst β")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc="lower right")
         else:
@@ -434,9 +516,19 @@ def compare_runs(
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     md = "# Comparison\n\n" + markdown_table(summaries)
-    md += (
-        "\nSuccess: the deterministic gait is the crawl (1423) with margin >= 99% of "
-        "beta - 3/4 at every evaluation beta. Margin / optimum is the worst over the "
+    if all(r.n_legs == 4 for r in runs):
+        success = (
+            "\nSuccess: the deterministic gait is the crawl (1423) with margin >= 99% of "
+            "beta - 3/4 at every evaluation beta."
+        )
+    else:
+        success = (
+            "\nSuccess: the deterministic gait is one of the oracle's best sequences for the "
+            "run's legs and body (the crawl 1423 for the quadruped) with margin >= 99% of "
+            "the oracle's optimum at every evaluation beta."
+        )
+    md += success + (
+        " Margin / optimum is the worst over the "
         "evaluation betas of each run. Steps and wall time to 99%: first learning-curve "
         "evaluation meeting the success criterion, over the seeds that met it.\n"
     )

@@ -4,20 +4,24 @@ A *gait source* gives one gait per duty factor: the deterministic PPO policy (it
 clipped mean action for the observation ``[beta]``, decoded by the environment's
 encoding), a fixed action (random search, CMA-ES), or the exact oracle. Each gait is
 scored by the environment's own ``GaitTask.evaluate_gait`` (the reward and the info
-of ``creep_env/CreepingGait-v0``) and compared with the optimum ``beta - 3/4``
-(Theorem 6) and with Table I's value of the gait's own footfall sequence.
+of ``creep_env/CreepingGait-v0``) and compared with the optimum of the environment's
+legs and body (``task.optimum``: ``beta - 3/4`` for the paper's quadruped, Theorem 6;
+the LP oracle otherwise) and with Table I's value of the gait's own footfall sequence
+(quadrupeds).
 
-Success at one beta: the sequence is the crawl 1423 and the margin is at least
-``success_fraction`` (0.99) of the optimum. A run succeeds when it does at every
-evaluation beta.
+Success at one beta: the sequence is one of the oracle's best sequences for the
+environment's number of legs, body and beta (``oracle_best``: the crawl 1423 for the
+quadruped; ties within 1e-9 all count) and the margin is at least ``success_fraction``
+(0.99) of the optimum. A run succeeds when it does at every evaluation beta.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -25,11 +29,13 @@ from numpy.typing import ArrayLike, NDArray
 from agents.config import ExperimentConfig, config_to_dict
 from agents.runs import EVALUATION, atomic_write_json, atomic_write_text
 from creep_env.gait import GaitFormula
+from creep_env.geometry import LegGeometry
 from creep_env.margins import min_longitudinal_margin
 
 __all__ = [
     "ActionSource",
     "GaitSource",
+    "OracleBest",
     "OracleSource",
     "PolicySource",
     "curve_point",
@@ -38,10 +44,14 @@ __all__ = [
     "load_source",
     "make_task",
     "markdown_points",
+    "oracle_best",
     "plot_gaits",
 ]
 
 CRAWL = "1423"
+TIE_TOL = 1e-9
+"""Sequences whose optimum is within this of the best one all count as the best (as in
+``creep table``'s ``best`` flag)."""
 RATIO_FLOOR = -1.0
 """Ratios (margin / optimum) below this (including -inf margins) count as this in
 statistics, so one gait off the axis does not turn a mean into -inf."""
@@ -113,6 +123,35 @@ def make_task(cfg: ExperimentConfig) -> Any:
     return task
 
 
+class OracleBest(NamedTuple):
+    """The oracle's answer for one (legs, body, beta): every best sequence and its margin."""
+
+    sequences: tuple[str, ...]
+    """The footfall sequences whose LP optimum is within ``TIE_TOL`` of the best, in the
+    order of ``creep_env.oracle.rank_sequences``; empty when no sequence has an optimum."""
+    margin: float | None
+    """The best optimum (strides), None when there is none."""
+
+
+@functools.lru_cache(maxsize=1024)
+def oracle_best(n_legs: int, geometry: LegGeometry | None, beta: float) -> OracleBest:
+    """The best creeping sequences of ``n_legs`` legs in ``geometry`` at ``beta`` and
+    their optimum (all ``(n - 1)!`` LPs of ``rank_sequences`` once; cached)."""
+    from creep_env.oracle import rank_sequences
+
+    ranked = rank_sequences(n_legs, beta, geometry)
+    margins = [r.margin for r in ranked if r.status == "optimal" and r.margin is not None]
+    if not margins or ranked[0].status == "unbounded":
+        return OracleBest((), None)
+    best = margins[0]
+    seqs = tuple(
+        r.sequence
+        for r in ranked
+        if r.status == "optimal" and r.margin is not None and best - r.margin <= TIE_TOL
+    )
+    return OracleBest(seqs, best)
+
+
 def _optimum(task: Any, beta: float) -> float:
     opt = task.optimum(beta)
     if opt is None or not opt > 0.0:
@@ -120,15 +159,20 @@ def _optimum(task: Any, beta: float) -> float:
     return float(opt)
 
 
-def _is_success(task: Any, seq: str, margin: float, opt: float, frac: float) -> bool:
-    crawl_ok = seq == CRAWL if task.n_legs == 4 else True
-    return crawl_ok and margin >= frac * opt
+def best_sequences(task: Any, beta: float) -> tuple[str, ...]:
+    """The oracle's best sequences for the task's legs and body at ``beta``."""
+    return oracle_best(task.n_legs, task.geometry, float(beta)).sequences
+
+
+def _is_success(task: Any, beta: float, seq: str, margin: float, opt: float, frac: float) -> bool:
+    return seq in best_sequences(task, beta) and margin >= frac * opt
 
 
 def curve_point(
     source: GaitSource, task: Any, betas: Sequence[float], cfg: ExperimentConfig
 ) -> dict[str, Any]:
-    """One learning-curve row (without env_steps / wall_time): cheap, no oracle LPs."""
+    """One learning-curve row (without env_steps / wall_time): cheap, the oracle's
+    answers at these betas are cached after the first row."""
     gaits = source.gaits(task, betas)
     margins, ratios, seqs, ok = [], [], [], True
     for b, g in zip(betas, gaits, strict=True):
@@ -137,7 +181,7 @@ def curve_point(
         margins.append(max(m, task.margin_floor))
         ratios.append(max(m / opt, RATIO_FLOOR))
         seqs.append(g.sequence)
-        ok = ok and _is_success(task, g.sequence, m, opt, cfg.eval.success_fraction)
+        ok = ok and _is_success(task, float(b), g.sequence, m, opt, cfg.eval.success_fraction)
     return {
         "margin_mean": float(np.mean(margins)),
         "ratio_min": float(min(ratios)),
@@ -174,7 +218,8 @@ def evaluate_points(
                 "table_i": table_i,
                 "gap_table_i": None if table_i is None or m is None else table_i - margin,
                 "sequence_optimum": info["sequence_optimum"],
-                "success": _is_success(task, seq, margin, opt, success_fraction),
+                "best_sequences": list(best_sequences(task, beta)),
+                "success": _is_success(task, beta, seq, margin, opt, success_fraction),
                 "creeping": info["creeping"],
                 "singular": info["singular"],
                 "interference": info["interference"],
@@ -202,7 +247,10 @@ def _fmt(x: float | None, spec: str = "+.5f") -> str:
 
 
 def markdown_points(points: Sequence[dict[str, Any]]) -> str:
-    """The per-beta records as a Markdown table."""
+    """The per-beta records as a Markdown table (quadrupeds: against ``beta - 3/4`` and
+    Table I; more legs: against the oracle's best sequences and optimum)."""
+    if points and len(points[0]["gait"]["beta"]) != 4:
+        return _markdown_points_oracle(points)
     head = (
         "| beta | sequence | gait | margin | beta - 3/4 | gap to optimum | margin / optimum "
         "| Table I (its sequence) | gap to Table I | success |\n"
@@ -219,11 +267,30 @@ def markdown_points(points: Sequence[dict[str, Any]]) -> str:
     return head + "\n".join(rows) + "\n"
 
 
+def _markdown_points_oracle(points: Sequence[dict[str, Any]]) -> str:
+    head = (
+        "| beta | sequence | margin | oracle's best sequence(s) | optimum | gap to optimum "
+        "| margin / optimum | its sequence's optimum | success |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
+    )
+    rows = []
+    for p in points:
+        best = p["best_sequences"]
+        rows.append(
+            f"| {p['beta']:.4f} | {p['sequence']} | {_fmt(p['margin'])} | {', '.join(best)} "
+            f"| {p['optimum']:+.5f} | {_fmt(p['gap_optimum'])} | {_fmt(p['ratio'], '.4f')} "
+            f"| {'-' if p['sequence_optimum'] is None else format(p['sequence_optimum'], '+.5f')} "
+            f"| {'yes' if p['success'] else 'no'} |"
+        )
+    return head + "\n".join(rows) + "\n"
+
+
 def plot_gaits(
     task: Any, points: Sequence[dict[str, Any]], path: Path, *, max_rows: int = 3
 ) -> None:
-    """The learned gait (left) next to Eq. 78's crawl (right) at up to ``max_rows`` betas,
-    each drawn by the environment's renderer."""
+    """The learned gait (left) next to Eq. 78's crawl (right; for other than four legs the
+    oracle's best gait in the task's body, e.g. the hexapod wave gait 164253) at up to
+    ``max_rows`` betas, each drawn by the environment's renderer."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -246,6 +313,17 @@ def plot_gaits(
             r_ref, i_ref = task.evaluate_gait(ref)
             axes[row, 1].imshow(render_gait(ref, i_ref, r_ref))
             axes[row, 1].set_title(f"Eq. 78 crawl, beta = {p['beta']:.4f}", fontsize=11)
+        elif task.n_legs != 4:
+            from creep_env.oracle import optimise_sequence
+
+            best = best_sequences(task, p["beta"])
+            res = optimise_sequence(best[0], p["beta"], task.geometry) if best else None
+            if res is not None and res.gait is not None:
+                r_ref, i_ref = task.evaluate_gait(res.gait)
+                axes[row, 1].imshow(render_gait(res.gait, i_ref, r_ref))
+                axes[row, 1].set_title(
+                    f"oracle's best {best[0]}, beta = {p['beta']:.4f}", fontsize=11
+                )
         for ax in axes[row]:
             ax.axis("off")
     fig.tight_layout()

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Literal
@@ -373,17 +373,29 @@ def _check_n(n_legs: int) -> int:
 
 
 def rank_sequences(
-    n_legs: int, beta: float, geometry: LegGeometry | None = None
+    n_legs: int,
+    beta: float,
+    geometry: LegGeometry | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[OracleResult]:
     """Every creeping sequence of ``n_legs`` optimised at ``beta``, best first.
 
     Order: unbounded results, then optimal ones by decreasing margin, then infeasible
     ones; ties keep the order of ``creeping_sequences`` (Table I's rows for n = 4).
+    ``progress(done, total)``, if given, is called after each LP (the ranking is then
+    not taken from, nor put in, the cache of rankings; the LPs still are).
     """
     n = _check_n(n_legs)
     b = _check_beta(beta)
     _check_geometry(geometry, n)
-    return list(_rank(n, b, geometry))
+    if progress is None:
+        return list(_rank(n, b, geometry))
+    seqs = creeping_sequences(n)
+    results = []
+    for k, s in enumerate(seqs, start=1):
+        results.append(_optimise(parse_sequence(s, n), b, geometry))
+        progress(k, len(seqs))
+    return sorted(results, key=_rank_key)
 
 
 def best_creeping_gait(

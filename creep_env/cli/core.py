@@ -7,6 +7,7 @@ import argparse
 import json
 import math
 import sys
+from collections.abc import Callable
 from typing import Any
 
 from creep_env.gait import MAX_LEGS, GaitError, GaitFormula
@@ -172,6 +173,27 @@ def read_geometry(source: str) -> LegGeometry:
         raise GaitError(f"{where}: bad geometry: {exc}") from None
 
 
+_PROGRESS_MIN_LPS = 1000
+"""``creep table`` shows a progress line on a terminal from this many LPs per beta on
+(8 legs: 5040, ~10 s per beta)."""
+
+
+def _progress_line(beta: float) -> Callable[[int, int], None] | None:
+    """A progress line on stderr for ranking many LPs at ``beta``, if it is a terminal."""
+    if not sys.stderr.isatty():
+        return None
+
+    def show(done: int, total: int) -> None:
+        if total < _PROGRESS_MIN_LPS:
+            return
+        if done % max(1, total // 100) == 0 or done == total:
+            end = "\n" if done == total else ""
+            sys.stderr.write(f"\rcreep table: beta={beta:g}: {done}/{total} LPs{end}")
+            sys.stderr.flush()
+
+    return show
+
+
 def table_report(n_legs: int, betas: list[float], geometry: LegGeometry | None) -> dict[str, Any]:
     """Closed form (Table I) beside the oracle for every creeping sequence and beta.
 
@@ -182,7 +204,7 @@ def table_report(n_legs: int, betas: list[float], geometry: LegGeometry | None) 
 
     rows: list[dict[str, Any]] = []
     for beta in betas:
-        ranked = rank_sequences(n_legs, beta, geometry)
+        ranked = rank_sequences(n_legs, beta, geometry, progress=_progress_line(beta))
         margins = [r.margin for r in ranked if r.margin is not None]
         top = max(margins) if margins else None
         for rank, r in enumerate(ranked, start=1):
