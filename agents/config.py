@@ -153,7 +153,10 @@ class EvalConfig:
     )
     n_grid: int = _f(12, "Points of the default grid over beta_range.", ge=2)
     success_fraction: float = _f(
-        0.99, "Success: the oracle's best sequence and margin >= this fraction of its optimum.", gt=0, le=1
+        0.99,
+        "Success: the oracle's best sequence, margin >= this fraction of the optimum.",
+        gt=0,
+        le=1,
     )
     figure: bool = _f(True, "Draw gait.png (the learned gait next to Eq. 78's).")
 
