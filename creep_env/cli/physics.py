@@ -47,17 +47,23 @@ def _positive(name: str, value: float) -> float:
 
 
 def _cmd_probe(args: argparse.Namespace) -> int:
-    from creep_env.physics.probe import probe
+    from creep_env.physics.probe import LOAD_S, probe
 
     gait = read_gait(args.file)
     if not math.isfinite(args.t):
         raise GaitError(f"--t {args.t} is not finite")
-    res = probe(gait, args.t, _spec(args, gait), hold_s=_positive("--hold", args.hold))
+    hold = None if args.hold is None else _positive("--hold", args.hold)
+    res = probe(gait, args.t, _spec(args, gait), hold_s=hold)
     if args.json:
         print(json.dumps(res.to_dict(), indent=2, allow_nan=False))
         return 0
     verdict = "stable" if res.stable else "NOT stable"
-    print(f"t = {res.t:.6f}: {verdict} (Definition 3, {res.hold_s:g} s of gravity)")
+    print(
+        f"t = {res.t:.6f}: {verdict} (Definition 3: loaded over {LOAD_S:g} s, then "
+        f"{res.hold_s:g} s of gravity)"
+    )
+    if res.tip_time_s is not None:
+        print(f"  tipped at                     {res.tip_time_s:.3f} s")
     print(f"  legs on the ground (formula)  {list(res.stance_legs)}")
     print(f"  feet touching (MuJoCo)        {list(res.contact_legs)}")
     if res.lost_legs:
@@ -166,13 +172,21 @@ def register(sub: Any) -> None:
         "probe",
         help="Definition 3 in MuJoCo: is the machine stable at time t?",
         description="Pose the ideal machine at time T of the gait (supporting feet on the "
-        "floor, swing feet lifted), hold the legs, release from rest and let gravity act; "
+        "floor, swing feet lifted), hold the legs, let the feet take the weight smoothly "
+        "and let gravity act; "
         "report the verdict, the tilt and the margins measured from MuJoCo's contacts and "
         "centre of mass (strides).",
     )
     _common(p)
     p.add_argument("--t", type=float, required=True, metavar="T", help="time in cycles")
-    p.add_argument("--hold", type=float, default=0.5, metavar="S", help="seconds of gravity")
+    p.add_argument(
+        "--hold",
+        type=float,
+        default=None,
+        metavar="S",
+        help="seconds of gravity after loading (default: long enough to tip at the "
+        "kinematic margin, 0.5-5 s)",
+    )
     p.set_defaults(handler=_cmd_probe)
 
     w = sub.add_parser(

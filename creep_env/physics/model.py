@@ -34,7 +34,14 @@ from creep_env.gait import GaitError
 from creep_env.geometry import LegGeometry
 from creep_env.margins import longitudinal_margin, static_margin
 
-__all__ = ["CONTACT_GAP_M", "Machine", "MachineSpec", "build_mjcf"]
+__all__ = [
+    "CONTACT_GAP_M",
+    "GRAVITY_M_PER_S2",
+    "Machine",
+    "MachineSpec",
+    "build_inertia",
+    "build_mjcf",
+]
 
 GRAVITY_M_PER_S2 = 9.81
 CONTACT_GAP_M = 0.0005
@@ -146,18 +153,34 @@ def _fmt(*values: float) -> str:
     return " ".join(f"{v:.9g}" for v in values)
 
 
+def _body_box(spec: MachineSpec) -> tuple[float, float, float]:
+    """Half sizes (length, width, thickness) of the body box, metres."""
+    lam = spec.stride_m
+    g = spec.geometry
+    half_len = max(abs(h) + r for h, r in zip(g.hip_x, g.reach, strict=True)) * lam * 0.85
+    half_wid = g.half_width * lam * 0.45  # a narrow spine: the feet stay in view
+    return half_len, half_wid, 0.5 * spec.body_thickness_m
+
+
+def build_inertia(spec: MachineSpec) -> tuple[float, float, float]:
+    """Principal moments of inertia of the body (a uniform box), kg m^2."""
+    half_len, half_wid, half_th = _body_box(spec)
+    m = spec.body_mass_kg
+    return (
+        m / 3.0 * (half_wid**2 + half_th**2),
+        m / 3.0 * (half_len**2 + half_th**2),
+        m / 3.0 * (half_len**2 + half_wid**2),
+    )
+
+
 def build_mjcf(spec: MachineSpec) -> str:
     """MJCF text of the machine described by ``spec`` (legs named ``leg1``..``legn``)."""
     lam = spec.stride_m
     hips = spec.hip_positions_m()
     g = spec.geometry
-    half_len = max(abs(h) + r for h, r in zip(g.hip_x, g.reach, strict=True)) * lam * 0.85
-    half_wid = g.half_width * lam * 0.45  # a narrow spine: the feet stay in view
-    half_th = 0.5 * spec.body_thickness_m
+    half_len, half_wid, half_th = _body_box(spec)
     m = spec.body_mass_kg
-    ixx = m / 3.0 * (half_wid**2 + half_th**2)
-    iyy = m / 3.0 * (half_len**2 + half_th**2)
-    izz = m / 3.0 * (half_len**2 + half_wid**2)
+    ixx, iyy, izz = build_inertia(spec)
     # critical damping of the body's mass on three legs
     kv = spec.servo_damping
     leg_drop = spec.body_height_m - spec.foot_radius_m
@@ -469,6 +492,38 @@ class Machine:
             else:
                 sums[leg] = (pos, 1)
         return {leg: total / count for leg, (total, count) in sorted(sums.items())}
+
+    def centre_of_pressure(self) -> npt.NDArray[np.float64] | None:
+        """``(x, y)``: world centre of pressure of the foot-floor contacts (the point
+        about which their normal forces have no moment; on a flat floor the ZMP),
+        metres, or None without a loaded contact. In quasi-static motion it is the
+        COG's projection; inertial forces move it away."""
+        d = self.data
+        floor = self.floor_geom
+        force = np.zeros(6)
+        total = 0.0
+        moment = np.zeros(2)
+        for k in range(d.ncon):
+            con = d.contact[k]
+            g1, g2 = int(con.geom1), int(con.geom2)
+            other = g2 if g1 == floor else g1 if g2 == floor else -1
+            if other not in self._leg_of_geom:
+                continue
+            mujoco.mj_contactForce(self.model, d, k, force)
+            fn = float(force[0])
+            if fn > 0.0:
+                total += fn
+                moment += fn * np.asarray(con.pos[:2], dtype=np.float64)
+        return moment / total if total > 0.0 else None
+
+    def to_strides(self, point: npt.NDArray[np.float64]) -> tuple[float, float]:
+        """World floor point ``(x, y)`` in the frame of Def. 7 (origin at the COG's
+        projection, x along the heading), strides."""
+        com = self.com_projection()
+        c, s = math.cos(self.heading()), math.sin(self.heading())
+        dx, dy = float(point[0] - com[0]), float(point[1] - com[1])
+        lam = self.spec.stride_m
+        return (c * dx + s * dy) / lam, (-s * dx + c * dy) / lam
 
     def body_touches_floor(self) -> bool:
         """Whether the body box itself touches the floor (the machine has fallen)."""

@@ -8,8 +8,14 @@ to zero."
 
 ``probe`` does exactly that in MuJoCo: it poses the machine as the kinematic gait
 formula has it at time ``t`` (supporting feet on the floor at Eq. 2-3's positions,
-swing feet lifted), holds every leg with its servos, starts from rest and lets
-gravity act for ``hold_s`` seconds. The verdict comes from the physics only:
+swing feet lifted), holds every leg with its servos and starts from rest. The
+machine is not dropped onto its feet: an upward force at its centre of mass first
+carries its whole weight and is withdrawn smoothly over ``LOAD_S`` (a minimum-jerk
+ramp), so the feet take the load quasi-statically, as Def. 3's rigid body would
+carry it at once. Then gravity alone acts for ``hold_s`` seconds; by default the
+hold is long enough for a machine whose centre of gravity lies outside the pattern
+by the kinematic margin to tip (``hold_for``). The verdict comes from the physics
+only:
 
 * every supporting foot is still on the floor at the end (within
   ``model.CONTACT_GAP_M``: on four feet one foot may carry no load);
@@ -40,21 +46,31 @@ import numpy as np
 
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.margins import longitudinal_margin, static_margin
-from creep_env.physics.model import Machine, MachineSpec
-from creep_env.physics.trajectory import foot_targets
+from creep_env.physics.model import GRAVITY_M_PER_S2, Machine, MachineSpec, build_inertia
+from creep_env.physics.trajectory import foot_targets, min_jerk
 
 __all__ = [
+    "AUTO_HOLD_CAP_S",
     "HOLD_S",
+    "LOAD_S",
     "MAX_HOLD_S",
     "TILT_LIMIT_RAD",
     "ProbeResult",
     "UnstableSimulation",
+    "hold_for",
     "probe",
     "probe_pose",
+    "static_loads",
 ]
 
 HOLD_S = 0.5
-"""How long (seconds) gravity acts on the held machine before the verdict."""
+"""Shortest hold (seconds of gravity alone, after loading) before the verdict."""
+
+LOAD_S = 0.2
+"""Seconds over which the feet take the machine's weight (the support force's ramp)."""
+
+AUTO_HOLD_CAP_S = 5.0
+"""Longest automatic hold (``hold_for``), seconds: enough for a margin of 1e-9 strides."""
 
 TILT_LIMIT_RAD = 0.05
 """Largest body tilt (radians, about 2.9 degrees) of a machine that stands.
@@ -94,6 +110,10 @@ class ProbeResult:
     kinematic_static: float
     """Static margin of the gait formula's support pattern at ``t`` (Theorem 1's sign)."""
     hold_s: float
+    """Seconds of gravity alone after the loading ramp."""
+    tip_time_s: float | None = None
+    """Seconds after the start of the loading ramp at which a verdict criterion first
+    failed (a supporting foot left the floor, a stray contact, the tilt limit), or None."""
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready dict; infinite margins become the strings "inf" / "-inf"."""
@@ -115,6 +135,7 @@ class ProbeResult:
             "kinematic_longitudinal": num(self.kinematic_longitudinal),
             "kinematic_static": num(self.kinematic_static),
             "hold_s": self.hold_s,
+            "tip_time_s": self.tip_time_s,
         }
 
 
@@ -163,19 +184,59 @@ def probe_pose(gait: GaitFormula, t: float, spec: MachineSpec) -> np.ndarray:
     return feet
 
 
+def hold_for(
+    margin_strides: float, spec: MachineSpec, tilt_limit_rad: float = TILT_LIMIT_RAD
+) -> float:
+    """Default hold for a pose whose kinematic static margin is ``margin_strides``:
+    twice the time the rigid body, released at rest on an edge with its centre of
+    gravity ``|margin|`` beyond it, takes to tilt by ``tilt_limit_rad``
+    (``acosh(limit h / d) / sqrt(m g h / I)``, ``I`` its largest moment of inertia
+    about the edge, so the estimate errs long); at least ``HOLD_S``,
+    at most ``AUTO_HOLD_CAP_S``. A machine just outside its pattern tips slowly (0.7 s
+    at 1e-4 strides); a fixed 0.5 s hold let it stand."""
+    h = spec.body_height_m
+    d = max(abs(margin_strides) * spec.stride_m, 1e-12) if math.isfinite(margin_strides) else h
+    m = spec.body_mass_kg
+    inertia = max(build_inertia(spec)) + m * h * h  # about the support edge, at least
+    rate = math.sqrt(m * GRAVITY_M_PER_S2 * h / inertia)
+    tip = math.acosh(max(1.0, tilt_limit_rad * h / d)) / rate
+    return min(AUTO_HOLD_CAP_S, max(HOLD_S, 2.0 * tip))
+
+
+def static_loads(feet_xy: np.ndarray, weight: float) -> np.ndarray:
+    """Vertical loads (N) on feet at ``feet_xy`` (``(k, 2)``, metres, relative to the
+    COG's projection) that carry ``weight`` without a moment about the COG: on three
+    feet the unique solution, on four the one of a rigid plate on equal springs (the
+    least-norm one, linear in the foot positions); never negative (non-negative least
+    squares when the COG lies outside or near an edge). Empty on fewer than one foot."""
+    k = len(feet_xy)
+    if k == 0:
+        return np.zeros(0)
+    a = np.vstack([np.ones(k), feet_xy[:, 0], feet_xy[:, 1]])
+    b = np.array([weight, 0.0, 0.0])
+    loads = np.linalg.lstsq(a, b, rcond=None)[0]
+    if np.any(loads < 0.0):
+        from scipy.optimize import nnls
+
+        scale = np.array([1.0, 10.0, 10.0])[:, None]  # metres vs newtons: rows of similar size
+        loads = nnls(a * scale, b * scale[:, 0])[0]
+    return np.asarray(loads, dtype=np.float64)
+
+
 def probe(
     gait: GaitFormula,
     t: float,
     spec: MachineSpec | None = None,
     *,
     machine: Machine | None = None,
-    hold_s: float = HOLD_S,
+    hold_s: float | None = None,
     tilt_limit_rad: float = TILT_LIMIT_RAD,
 ) -> ProbeResult:
     """Run the Definition 3 experiment for ``gait`` at time ``t`` (cycles).
 
     Pass ``machine`` to reuse a built model (much faster for many probes); its spec
-    is then used. The machine must have as many legs as the gait.
+    is then used. The machine must have as many legs as the gait. ``hold_s=None``
+    holds for ``hold_for(kinematic static margin)``.
     """
     if machine is None:
         machine = Machine(spec if spec is not None else MachineSpec.for_legs(gait.n_legs))
@@ -184,38 +245,65 @@ def probe(
         raise GaitError(f"the machine has {machine.n_legs} legs, the gait {gait.n_legs}")
     if not math.isfinite(t):
         raise GaitError(f"t = {t} is not finite")
-    if not 0.0 < hold_s <= MAX_HOLD_S:
+    if hold_s is not None and not 0.0 < hold_s <= MAX_HOLD_S:
         raise GaitError(f"hold_s = {hold_s} must be in (0, {MAX_HOLD_S:g}] seconds")
     with _quiet_mujoco():
         return _probe(gait, t, machine, hold_s, tilt_limit_rad)
 
 
 def _probe(
-    gait: GaitFormula, t: float, machine: Machine, hold_s: float, tilt_limit_rad: float
+    gait: GaitFormula, t: float, machine: Machine, hold_s: float | None, tilt_limit_rad: float
 ) -> ProbeResult:
     spec = machine.spec
     t = t % 1.0
     stance = gait.support(t)
     kin_points = list(gait.foot_positions(t).values())
+    kin_static = static_margin(kin_points)
+    if hold_s is None:
+        hold_s = hold_for(kin_static, spec, tilt_limit_rad)
     machine.pose(probe_pose(gait, t, spec))
     _check_stable(machine)
-
-    n_steps = max(1, round(hold_s / spec.timestep_s))
+    dt = spec.timestep_s
+    load_steps = round(LOAD_S / dt)
+    n_steps = load_steps + max(1, round(hold_s / dt))
+    weight = float(np.sum(machine.model.body_mass)) * GRAVITY_M_PER_S2
+    support = machine.data.xfrc_applied[machine.torso_id]
+    # the stance legs' motors push their feet down with the static loads as the weight
+    # comes on: the servos then hold the poses without deflecting (rigid legs, Def. 1)
+    feet = probe_pose(gait, t, spec)
+    idx = [leg - 1 for leg in stance]
+    loads = static_loads(feet[idx, :2], weight)
+    n3 = 3 * gait.n_legs
+    z_motor = np.array([n3 + 3 * i + 2 for i in idx], dtype=np.intp)
     swing = set(range(1, gait.n_legs + 1)) - set(stance)
     max_tilt = 0.0
     stray = False
+    tip_step: int | None = None
     done = 0
-    while done < n_steps:
-        k = min(_CHECK_EVERY, n_steps - done)
-        machine.step(k)
-        _check_stable(machine)
-        done += k
-        max_tilt = max(max_tilt, machine.tilt())
-        if not stray:
-            touching = set(machine.contact_points())
-            stray = bool(touching & swing) or machine.body_touches_floor()
-        if max_tilt > tilt_limit_rad and stray:
-            break  # fallen: nothing left to learn
+    try:
+        while done < n_steps:
+            k = 1 if done < load_steps else min(_CHECK_EVERY, n_steps - done)
+            # the support force carries (1 - ramp) of the weight at the centre of mass
+            ramp = min_jerk((done + k) / load_steps)[0] if load_steps else 1.0
+            support[2] = weight * (1.0 - ramp)
+            machine.data.ctrl[z_motor] = -ramp * loads
+            machine.step(k)
+            _check_stable(machine)
+            done += k
+            max_tilt = max(max_tilt, machine.tilt())
+            if not stray:
+                touching = set(machine.contact_points())
+                stray = bool(touching & swing) or machine.body_touches_floor()
+            if tip_step is None and (
+                stray
+                or max_tilt > tilt_limit_rad
+                or any(leg not in machine.feet_on_floor() for leg in stance)
+            ):
+                tip_step = done
+            if max_tilt > tilt_limit_rad and stray:
+                break  # fallen: nothing left to learn
+    finally:
+        support[:] = 0.0
     contacts = tuple(machine.contact_points())
     on_floor = machine.feet_on_floor()
     lost = tuple(leg for leg in stance if leg not in on_floor)
@@ -234,6 +322,7 @@ def _probe(
         margin_longitudinal=float(lon),
         margin_static=float(sta),
         kinematic_longitudinal=longitudinal_margin(kin_points),
-        kinematic_static=static_margin(kin_points),
-        hold_s=done * spec.timestep_s,
+        kinematic_static=kin_static,
+        hold_s=max(0, done - load_steps) * dt,
+        tip_time_s=None if tip_step is None else tip_step * dt,
     )

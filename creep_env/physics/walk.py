@@ -101,6 +101,15 @@ class WalkResult:
     """Fraction of the measured samples at which the feet on the floor were the gait's."""
     sim_time_s: float
     wall_time_s: float
+    min_cop_margin_longitudinal: float = math.inf
+    """Dynamic criterion: minimum longitudinal margin of the measured support pattern
+    around the centre of pressure of the contact forces (the ZMP) instead of the COG's
+    projection, strides, away from the events. Near zero the machine is about to roll
+    over an edge whatever the COG does."""
+    max_cop_offset: float = 0.0
+    """Largest distance between the centre of pressure and the COG's projection,
+    strides, away from the events: zero in quasi-static motion; the inertial forces'
+    share."""
 
     @property
     def stable(self) -> bool:
@@ -139,6 +148,8 @@ class WalkResult:
             if self.tip_margin_static is None
             else num(self.tip_margin_static),
             "support_agreement": self.support_agreement,
+            "min_cop_margin_longitudinal": num(self.min_cop_margin_longitudinal),
+            "max_cop_offset": self.max_cop_offset,
             "sim_time_s": self.sim_time_s,
             "wall_time_s": self.wall_time_s,
             "real_time_factor": self.real_time_factor,
@@ -232,6 +243,8 @@ def _walk(
     max_tilt = machine.tilt()
     min_lon = math.inf
     min_sta = math.inf
+    min_cop = math.inf
+    max_cop_off = 0.0
     matched = 0
     samples = 0
     tip_t: float | None = None
@@ -254,7 +267,7 @@ def _walk(
         if tip_t is None:
             phase = t % 1.0
             near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
-            if near >= guard:
+            if near >= guard and t - t0 >= guard:  # the launch is an event too
                 samples += 1
                 support = machine.support_points_strides()
                 matched += tuple(support) == gait.support(phase)
@@ -262,6 +275,13 @@ def _walk(
                 lon, sta = longitudinal_margin(pts), static_margin(pts)
                 min_lon = min(min_lon, lon)
                 min_sta = min(min_sta, sta)
+                cop = machine.centre_of_pressure()
+                if cop is None:
+                    min_cop = -math.inf
+                else:
+                    cx, cy = machine.to_strides(cop)
+                    max_cop_off = max(max_cop_off, math.hypot(cx, cy))
+                    min_cop = min(min_cop, longitudinal_margin([(x - cx, y - cy) for x, y in pts]))
             if tilt > tilt_limit_rad or machine.body_touches_floor():
                 tip_t = t
                 tip_margins = machine.measured_margins()
@@ -283,6 +303,8 @@ def _walk(
         tip_margin_longitudinal=None if tip_margins is None else float(tip_margins[0]),
         tip_margin_static=None if tip_margins is None else float(tip_margins[1]),
         support_agreement=matched / samples if samples else 0.0,
+        min_cop_margin_longitudinal=float(min_cop),
+        max_cop_offset=max_cop_off,
         sim_time_s=(settle_steps + k) * dt,
         wall_time_s=time.perf_counter() - wall0,
     )
