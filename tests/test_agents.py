@@ -56,6 +56,7 @@ def learned_gaits(run: Path) -> list[dict]:  # type: ignore[type-arg]
 
 
 @pytest.mark.train
+@pytest.mark.slow
 def test_train_evaluate_compare_through_the_cli(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

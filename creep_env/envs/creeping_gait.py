@@ -40,6 +40,17 @@ def _table_i_forms() -> dict[str, tuple[float, float]]:
     return {seq: (float(f.slope), float(f.intercept)) for seq, f in TABLE_I.items()}
 
 
+_CACHE_SIZE = 65536
+"""Entries per cache of optima (drawn betas rarely repeat; the LP ones are the costly)."""
+
+
+@functools.cache
+def _order_sequence(order: tuple[int, ...]) -> str:
+    """Footfall sequence of leg indices ``order`` (legs 2..n, 0-based) after leg 1 (at
+    most 7! orders for 8 legs, so the cache is bounded)."""
+    return sequence_string([1, *(i + 1 for i in order)])
+
+
 def _json_float(x: float) -> float | None:
     """A plain float, or None for an infinite margin (JSON has no infinities)."""
     return float(x) if math.isfinite(x) else None
@@ -89,11 +100,11 @@ class GaitTask:
         self._ordered = (
             OrderedEvaluator(self.encoding.delta) if spec.encoding == "ordered" else None
         )
-        self._order_seq: dict[tuple[int, ...], str] = {}
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
-        self._table_i: dict[tuple[str, float], float | None] = {}
-        self._optimum: dict[float, float | None] = {}
-        self._seq_optimum: dict[tuple[str, float], float | None] = {}
+        # per-task caches of the pure functions of (sequence, beta) below
+        self._optimum_cached = functools.lru_cache(_CACHE_SIZE)(self._optimum)
+        self._seq_optimum_cached = functools.lru_cache(_CACHE_SIZE)(self._seq_optimum)
+        self._table_i_cached = functools.lru_cache(_CACHE_SIZE)(self._table_i)
 
     # ------------------------------------------------------------ contexts
     def sample_beta(self, rng: np.random.Generator) -> float:
@@ -151,9 +162,10 @@ class GaitTask:
     def optimum(self, beta: float) -> float | None:
         """Best minimum longitudinal margin of any regular creeping gait at ``beta``
         (strides): ``beta - 3/4`` (Table I) for the paper's quadruped, else the oracle;
-        None where none exists (beta below ``1 - 1/n`` or ``beta = 1``)."""
-        if beta in self._optimum:
-            return self._optimum[beta]
+        None where none exists (beta below ``1 - 1/n`` or ``beta = 1``). Cached."""
+        return self._optimum_cached(beta)
+
+    def _optimum(self, beta: float) -> float | None:
         value: float | None
         if not self.creeping_threshold <= beta < 1.0:
             value = None
@@ -168,35 +180,29 @@ class GaitTask:
 
             res = best_creeping_gait(self.n_legs, beta, self.geometry)
             value = res.margin if res.status == "optimal" else None
-        if len(self._optimum) > 65536:
-            self._optimum.clear()
-        self._optimum[beta] = value
         return value
 
     def sequence_optimum(self, sequence: str, beta: float) -> float | None:
         """Best margin of the footfall ``sequence`` at ``beta`` within this geometry
         (strides; the oracle's LP, cached). None where the sequence cannot creep."""
-        key = (sequence, beta)
-        if key in self._seq_optimum:
-            return self._seq_optimum[key]
+        return self._seq_optimum_cached(sequence, beta)
+
+    def _seq_optimum(self, sequence: str, beta: float) -> float | None:
         value: float | None = None
         if self.creeping_threshold <= beta < 1.0:
             from creep_env.oracle import optimise_sequence
 
             res = optimise_sequence(sequence, beta, self.geometry)
             value = res.margin if res.status == "optimal" else None
-        if len(self._seq_optimum) > 65536:
-            self._seq_optimum.clear()
-        self._seq_optimum[key] = value
         return value
 
     def table_i(self, sequence: str, beta: float) -> float | None:
         """Table I's value of ``sequence`` (quadrupeds, 3/4 <= beta < 1), else None. It
         assumes only Eq. 50-51, no workspaces: in the default geometry (strokes of one
-        stride) 1342 and 1243 cannot reach it, see ``sequence_optimum``."""
-        key = (sequence, beta)
-        if key in self._table_i:
-            return self._table_i[key]
+        stride) 1342 and 1243 cannot reach it, see ``sequence_optimum``. Cached."""
+        return self._table_i_cached(sequence, beta)
+
+    def _table_i(self, sequence: str, beta: float) -> float | None:
         value: float | None = None
         if self.n_legs == 4 and 0.75 <= beta < 1.0:
             form = _table_i_forms().get(sequence)
@@ -206,9 +212,6 @@ class GaitTask:
                 value = table_i_margin(sequence, beta)  # raises: not a Table I sequence
             else:
                 value = form[0] * beta + form[1]  # what table_i_margin computes
-        if len(self._table_i) > 65536:
-            self._table_i.clear()
-        self._table_i[key] = value
         return value
 
     def closed_form_optima(self, beta: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -245,12 +248,7 @@ class GaitTask:
                 if res2 is None:
                     return self.evaluate(beta, gamma, enc.delta, phi)
                 m_long, singular = res2
-            seq = self._order_seq.get(order)
-            if seq is None:
-                seq = sequence_string([1, *(i + 1 for i in order)])
-                if len(self._order_seq) > 65536:
-                    self._order_seq.clear()
-                self._order_seq[order] = seq
+            seq = _order_sequence(order)
             return self._result(beta, gamma, phi, m_long, None, True, singular, seq)
         gamma, phi = enc.decode_floats(acts, beta)
         return self.evaluate(beta, gamma, enc.delta, phi)
