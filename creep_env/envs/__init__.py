@@ -30,6 +30,7 @@ __all__ = [
     "RAW_ENV_ID",
     "SCORED_IDS",
     "TASK_KWARGS",
+    "WALK_ENV_ID",
     "register_envs",
 ]
 
@@ -38,6 +39,7 @@ RAW_ENV_ID = "creep_env/CreepingGaitRaw-v0"
 CONTEXT_ENV_ID = "creep_env/CreepingGaitContext-v0"
 HEXAPOD_ENV_ID = "creep_env/CreepingGaitHexapod-v0"
 MUJOCO_ENV_ID = "creep_env/CreepingGaitMujoco-v0"
+WALK_ENV_ID = "creep_env/CreepingGaitWalk-v0"
 
 _FORMULA = "creep_env.envs.creeping_gait:CreepingGaitEnv"
 _VECTOR = "creep_env.envs.vector:CreepingGaitVectorEnv"
@@ -48,6 +50,7 @@ TASK_KWARGS: dict[str, dict[str, Any]] = {
     CONTEXT_ENV_ID: {"beta_range": (0.76, 0.98), "full_info": False},
     HEXAPOD_ENV_ID: {"n_legs": 6, "beta": 0.9, "full_info": False},
     MUJOCO_ENV_ID: {},
+    WALK_ENV_ID: {},
 }
 """The keywords that define each id (``{}``: the entry point's defaults)."""
 
@@ -57,12 +60,16 @@ _ENTRY: dict[str, tuple[str, str | None]] = {
     CONTEXT_ENV_ID: (_FORMULA, _VECTOR),
     HEXAPOD_ENV_ID: (_FORMULA, _VECTOR),
     MUJOCO_ENV_ID: ("creep_env.physics.env:CreepingGaitMujocoEnv", None),
+    WALK_ENV_ID: (
+        "creep_env.envs.walk:CreepingGaitWalkEnv",
+        "creep_env.envs.walk_vector:CreepingGaitWalkVectorEnv",
+    ),
 }
 
 ENV_IDS = tuple(_ENTRY)
 """Every id this package registers."""
 
-SCORED_IDS = ENV_IDS
+SCORED_IDS = tuple(i for i in ENV_IDS if i != WALK_ENV_ID)
 """The ids with normalised-score constants (``creep_env.score``)."""
 
 

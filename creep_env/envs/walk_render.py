@@ -1,0 +1,124 @@
+"""Top view of the walking machine (``CreepingGaitWalk-v0``, ``render_mode="rgb_array"``).
+
+Like the paper's Fig. 3, in the body frame: each leg's workspace as a band, the feet
+(filled: supporting, hollow: swinging, with a line to the landing spot), the support
+pattern (convex hull of the supporting feet), the COG at the origin with the pattern's
+cross-section on the x axis and the current margin; below it, the gait diagram of the
+episode so far (stance bars per leg over time). Imported only to render (matplotlib).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon, Rectangle
+from numpy.typing import NDArray
+
+from creep_env.margins import longitudinal_margin
+
+if TYPE_CHECKING:
+    from creep_env.envs.walk import CreepingGaitWalkEnv
+
+__all__ = ["render_walk"]
+
+_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b")
+
+
+def _hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    pts = sorted(set(points))
+    if len(pts) <= 2:
+        return pts
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple[float, float]] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, float]] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def render_walk(env: CreepingGaitWalkEnv) -> NDArray[np.uint8]:
+    """One RGB frame of ``env``'s current state (uint8 ``(H, W, 3)``)."""
+    task, t = env.task, env.t
+    n = task.n_legs
+    fig = Figure(figsize=(7.2, 5.4), dpi=80)
+    top = fig.add_axes((0.08, 0.42, 0.88, 0.52))
+    bottom = fig.add_axes((0.08, 0.08, 0.88, 0.26))
+    hw = task.geometry.half_width
+    supporting: list[tuple[float, float]] = []
+    for i in range(n):
+        y = task.delta[i]
+        c = _COLOURS[i % len(_COLOURS)]
+        top.add_patch(
+            Rectangle((task.lo[i], y - 0.06 * hw), task.span[i], 0.12 * hw, color=c, alpha=0.15)
+        )
+        if env.down[i]:
+            x = env.p[i] - t
+            supporting.append((x, y))
+            top.plot([x], [y], "o", color=c, ms=11)
+        else:
+            frac = min(1.0, (t - env.lift_t[i]) / task.swing)
+            top.plot([env.p[i]], [y], "x", color=c, ms=9)
+            top.plot([env.p[i]], [y], "o", mfc="none", mec=c, ms=11)
+            top.text(env.p[i], y + 0.25 * hw, f"{frac:.0%}", ha="center", size=8, color=c)
+        top.text(task.lo[i], y + 0.12 * hw, str(i + 1), size=9, color=c)
+    hull = _hull(supporting)
+    if len(hull) >= 3:
+        top.add_patch(Polygon(hull, closed=True, fc="#cccccc", ec="k", alpha=0.5))
+    elif len(hull) == 2:
+        top.plot([p[0] for p in hull], [p[1] for p in hull], "k-")
+    m = longitudinal_margin(supporting)
+    top.axhline(0.0, color="k", lw=0.5)
+    top.plot([0.0], [0.0], "o", color="red", ms=8)
+    if np.isfinite(m):
+        top.plot([-m, m], [0.0, 0.0], color="red", lw=3, alpha=0.6)
+    score = env.score_so_far()
+    opt = task.optimum
+    top.set_title(
+        f"t = {t:.3f}   margin now {m:+.4f}   min so far "
+        f"{'n/a' if score is None else f'{score:+.4f}'}   optimum "
+        f"{'n/a' if opt is None else f'{opt:+.4f}'}",
+        size=10,
+    )
+    bound = task.margin_bound + 0.2
+    top.set_xlim(-bound, bound)
+    top.set_ylim(-2.2 * hw, 2.2 * hw)
+    top.set_xlabel("x (body frame, forward)")
+    top.set_yticks([])
+    # gait diagram of the episode so far
+    start: dict[int, float] = {i: 0.0 for i in range(1, n + 1)}
+    stance: list[tuple[int, float, float]] = []
+    for time, leg, kind, _ in env.events:
+        if kind == 0:
+            stance.append((leg, start.get(leg, 0.0), time))
+            start.pop(leg, None)
+        else:
+            start[leg] = time
+    for leg, s in start.items():
+        if env.down[leg - 1]:
+            stance.append((leg, s, t))
+    for leg, s, e in stance:
+        bottom.barh(leg, e - s, left=s, color=_COLOURS[(leg - 1) % len(_COLOURS)], height=0.6)
+    bottom.axvline(t, color="k", lw=0.8)
+    bottom.axvspan(0.0, task.warmup, color="#eeeeee", zorder=0)
+    bottom.set_xlim(0.0, task.horizon)
+    bottom.set_ylim(n + 0.6, 0.4)
+    bottom.set_yticks(range(1, n + 1))
+    bottom.set_ylabel("leg")
+    bottom.set_xlabel("time (grey: warm-up)")
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()  # type: ignore[no-untyped-call]
+    rgba = np.asarray(canvas.buffer_rgba())  # type: ignore[no-untyped-call]
+    out: NDArray[np.uint8] = np.ascontiguousarray(rgba[:, :, :3], dtype=np.uint8)
+    return out
