@@ -24,7 +24,11 @@ Values of degenerate patterns (documented in ``docs/model.md``):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+
+import numpy as np
+from numpy.typing import NDArray
 
 from creep_env.gait import EVENT_TOL, GaitFormula, SupportPhase, support_phases
 
@@ -36,6 +40,7 @@ __all__ = [
     "crossing_pairs",
     "interference",
     "longitudinal_margin",
+    "longitudinal_margins",
     "margin_trace",
     "min_longitudinal_margin",
     "min_static_margin",
@@ -79,6 +84,54 @@ def _margin_of(section: tuple[float, float] | None) -> float:
 def longitudinal_margin(points: list[Point]) -> float:
     """Longitudinal stability margin (Def. 10) of feet ``points`` around the COG at 0."""
     return _margin_of(_cross_section(points))
+
+
+def longitudinal_margins(
+    x: NDArray[np.float64], y: Sequence[float], down: NDArray[np.bool_]
+) -> NDArray[np.float64]:
+    """Batched ``longitudinal_margin``: row r has feet at ``(x[r, i], y[i])``, those with
+    ``down[r, i]`` supporting; returns ``(N,)`` margins, bit for bit those of
+    ``longitudinal_margin`` of each row's supporting feet (``-inf`` where they do not
+    straddle the axis).
+
+    With one lateral offset per side (Eq. 23, every ``LegGeometry``) the crossing point
+    of a left-right pair is a monotone function of the two x's, and so is each rounded
+    operation of its formula, so the extreme crossings are those of the extreme feet of
+    each side: two reductions instead of a loop over the pairs.
+    """
+    n = len(y)
+    rows = x.shape[0]
+    left = [i for i in range(n) if y[i] > 0.0]
+    right = [j for j in range(n) if y[j] < 0.0]
+    axis = [i for i in range(n) if y[i] == 0.0]
+    if not left or not right:
+        return np.full(rows, -math.inf)
+    a = np.full(rows, math.inf)
+    b = np.full(rows, -math.inf)
+    if len({y[i] for i in left}) == 1 and len({y[j] for j in right}) == 1:
+        yl, yr = y[left[0]], y[right[0]]
+        xl, xr, dl, dr = x[:, left], x[:, right], down[:, left], down[:, right]
+        lo_l = np.where(dl, xl, math.inf).min(axis=1)
+        lo_r = np.where(dr, xr, math.inf).min(axis=1)
+        hi_l = np.where(dl, xl, -math.inf).max(axis=1)
+        hi_r = np.where(dr, xr, -math.inf).max(axis=1)
+        a = (lo_l * -yr + lo_r * yl) / (yl - yr)  # _cross_section's expression
+        b = (hi_l * -yr + hi_r * yl) / (yl - yr)
+        straddles = np.isfinite(lo_l) & np.isfinite(lo_r)
+    else:
+        for i in left:
+            for j in right:
+                c = (x[:, i] * -y[j] + x[:, j] * y[i]) / (y[i] - y[j])
+                ok = down[:, i] & down[:, j]
+                np.minimum(a, np.where(ok, c, math.inf), out=a)
+                np.maximum(b, np.where(ok, c, -math.inf), out=b)
+        straddles = down[:, left].any(axis=1) & down[:, right].any(axis=1)
+    for i in axis:
+        np.minimum(a, np.where(down[:, i], x[:, i], math.inf), out=a)
+        np.maximum(b, np.where(down[:, i], x[:, i], -math.inf), out=b)
+    out: NDArray[np.float64] = np.minimum(b, -a)
+    out[~straddles] = -math.inf
+    return out
 
 
 def _cross(o: Point, p: Point, q: Point) -> float:
