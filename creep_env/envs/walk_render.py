@@ -9,7 +9,7 @@ episode so far (stance bars per leg over time). Imported only to render (matplot
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -18,9 +18,6 @@ from matplotlib.patches import Polygon, Rectangle
 from numpy.typing import NDArray
 
 from creep_env.margins import longitudinal_margin
-
-if TYPE_CHECKING:
-    from creep_env.envs.walk import CreepingGaitWalkEnv
 
 __all__ = ["render_walk"]
 
@@ -48,8 +45,8 @@ def _hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
     return lower[:-1] + upper[:-1]
 
 
-def render_walk(env: CreepingGaitWalkEnv) -> NDArray[np.uint8]:
-    """One RGB frame of ``env``'s current state (uint8 ``(H, W, 3)``)."""
+def render_walk(env: Any) -> NDArray[np.uint8]:
+    """One RGB frame of a ``CreepingGaitWalkEnv``'s current state (uint8 ``(H, W, 3)``)."""
     task, t = env.task, env.t
     n = task.n_legs
     fig = Figure(figsize=(7.2, 5.4), dpi=80)

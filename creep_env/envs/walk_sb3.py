@@ -1,0 +1,122 @@
+"""Stable-Baselines3 adapter for the walking env: an SB3 ``VecEnv`` over
+``CreepingGaitWalkVectorEnv`` (imports ``stable_baselines3``, the ``[train]`` extra).
+
+SB3 semantics: ``reset()`` returns only observations; ``step`` returns ``dones`` and
+per-env info dicts. A finished row's dict has ``terminal_observation`` (float32
+``(6n + 4,)``), ``TimeLimit.truncated`` (False: episodes end by time or a fall, which
+are true ends), ``episode_return`` (the window's floored minimum margin), ``margin``
+(None for a fall or ``-inf``), ``fell`` and ``optimum``. ``seed(s)`` seeds the next
+``reset`` of the whole batch (one generator).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
+
+from creep_env.envs.walk_vector import CreepingGaitWalkVectorEnv
+
+__all__ = ["CreepingGaitWalkSB3VecEnv"]
+
+
+class CreepingGaitWalkSB3VecEnv(VecEnv):
+    """SB3 ``VecEnv`` running ``CreepingGaitWalkVectorEnv`` (see the module docstring).
+
+    Args:
+        num_envs: number of sub-environments.
+        **env_kwargs: keywords of ``CreepingGaitWalkVectorEnv``.
+    """
+
+    def __init__(self, *, num_envs: int = 8, **env_kwargs: Any) -> None:
+        self.venv = CreepingGaitWalkVectorEnv(num_envs, **env_kwargs)
+        self.actions: NDArray[np.float32] | None = None
+        self._returns = np.zeros(num_envs)
+        super().__init__(
+            num_envs, self.venv.single_observation_space, self.venv.single_action_space
+        )
+
+    def reset(self) -> NDArray[np.float32]:
+        """Reset all sub-environments (with the seed set before, once)."""
+        obs, _ = self.venv.reset(seed=self._seeds[0], options=self._options[0] or None)
+        self._reset_seeds()
+        self._reset_options()
+        self._returns[:] = 0.0
+        self.reset_infos = [{} for _ in range(self.num_envs)]
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        """Store the actions for ``step_wait``."""
+        self.actions = actions
+
+    def step_wait(self) -> VecEnvStepReturn:
+        """One decision of every sub-environment (finished rows restart)."""
+        if self.actions is None:
+            raise RuntimeError("step_async() must come before step_wait()")
+        obs, rewards, terminated, truncated, info = self.venv.step(self.actions)
+        self.actions = None
+        self._returns += rewards
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        dones = terminated | truncated
+        if dones.any():
+            final = info["final_info"]
+            for k in np.flatnonzero(dones):
+                m = float(final["margin"][k])
+                opt = float(final["optimum"][k])
+                infos[k] = {
+                    "terminal_observation": info["final_obs"][k].copy(),
+                    "TimeLimit.truncated": False,
+                    "episode_return": float(self._returns[k]),
+                    "margin": m if math.isfinite(m) else None,
+                    "fell": bool(final["fell"][k]),
+                    "optimum": opt if math.isfinite(opt) else None,
+                }
+                self._returns[k] = 0.0
+        return obs, rewards.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+    def _indices(self, indices: VecEnvIndices) -> list[int]:
+        if indices is None:
+            return list(range(self.num_envs))
+        if isinstance(indices, int):
+            return [indices]
+        return list(indices) if isinstance(indices, Iterable) else [int(indices)]
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        """The vector environment's attribute, once per requested index."""
+        value = getattr(self.venv, attr_name)
+        return [value for _ in self._indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        """Set an attribute of the whole batch (all indices at once only)."""
+        if len(self._indices(indices)) != self.num_envs:
+            raise ValueError("the sub-environments share one batch: set attributes for all")
+        setattr(self.venv, attr_name, value)
+
+    def env_method(
+        self,
+        method_name: str,
+        *method_args: Any,
+        indices: VecEnvIndices = None,
+        **method_kwargs: Any,
+    ) -> list[Any]:
+        """Call a method of the vector environment once; its result for each index."""
+        result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
+        return [result for _ in self._indices(indices)]
+
+    def env_is_wrapped(
+        self, wrapper_class: type[gym.Wrapper[Any, Any, Any, Any]], indices: VecEnvIndices = None
+    ) -> list[bool]:
+        """Never wrapped (there are no per-env objects)."""
+        return [False for _ in self._indices(indices)]
+
+    def get_images(self) -> Sequence[NDArray[np.uint8] | None]:
+        """No rendering in the batch: use the single environment."""
+        return [None for _ in range(self.num_envs)]
