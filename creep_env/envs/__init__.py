@@ -40,6 +40,7 @@ CONTEXT_ENV_ID = "creep_env/CreepingGaitContext-v0"
 HEXAPOD_ENV_ID = "creep_env/CreepingGaitHexapod-v0"
 MUJOCO_ENV_ID = "creep_env/CreepingGaitMujoco-v0"
 WALK_ENV_ID = "creep_env/CreepingGaitWalk-v0"
+"""Walking step by step (``docs/walk.md``): not a gait-design task, so not in ENV_IDS."""
 
 _FORMULA = "creep_env.envs.creeping_gait:CreepingGaitEnv"
 _VECTOR = "creep_env.envs.vector:CreepingGaitVectorEnv"
@@ -50,7 +51,6 @@ TASK_KWARGS: dict[str, dict[str, Any]] = {
     CONTEXT_ENV_ID: {"beta_range": (0.76, 0.98), "full_info": False},
     HEXAPOD_ENV_ID: {"n_legs": 6, "beta": 0.9, "full_info": False},
     MUJOCO_ENV_ID: {},
-    WALK_ENV_ID: {},
 }
 """The keywords that define each id (``{}``: the entry point's defaults)."""
 
@@ -60,16 +60,12 @@ _ENTRY: dict[str, tuple[str, str | None]] = {
     CONTEXT_ENV_ID: (_FORMULA, _VECTOR),
     HEXAPOD_ENV_ID: (_FORMULA, _VECTOR),
     MUJOCO_ENV_ID: ("creep_env.physics.env:CreepingGaitMujocoEnv", None),
-    WALK_ENV_ID: (
-        "creep_env.envs.walk:CreepingGaitWalkEnv",
-        "creep_env.envs.walk_vector:CreepingGaitWalkVectorEnv",
-    ),
 }
 
 ENV_IDS = tuple(_ENTRY)
 """Every id this package registers."""
 
-SCORED_IDS = tuple(i for i in ENV_IDS if i != WALK_ENV_ID)
+SCORED_IDS = ENV_IDS
 """The ids with normalised-score constants (``creep_env.score``)."""
 
 
@@ -85,6 +81,12 @@ def register_envs() -> None:
                 max_episode_steps=None,
                 kwargs=dict(TASK_KWARGS[env_id]),
             )
+    if WALK_ENV_ID not in registry:
+        gym.register(
+            id=WALK_ENV_ID,
+            entry_point="creep_env.envs.walk:CreepingGaitWalkEnv",
+            vector_entry_point="creep_env.envs.walk_vector:CreepingGaitWalkVectorEnv",
+        )
 
 
 register_envs()
