@@ -40,6 +40,7 @@ __all__ = [
     "crossing_pairs",
     "interference",
     "longitudinal_margin",
+    "longitudinal_margin_sides",
     "longitudinal_margins",
     "margin_trace",
     "min_longitudinal_margin",
@@ -84,6 +85,24 @@ def _margin_of(section: tuple[float, float] | None) -> float:
 def longitudinal_margin(points: list[Point]) -> float:
     """Longitudinal stability margin (Def. 10) of feet ``points`` around the COG at 0."""
     return _margin_of(_cross_section(points))
+
+
+def longitudinal_margin_sides(
+    left: Sequence[float], right: Sequence[float], y_left: float, y_right: float
+) -> float:
+    """``longitudinal_margin`` of feet at ``(x, y_left)`` for x in ``left`` and ``(x,
+    y_right)`` for x in ``right`` (``y_left > 0 > y_right``, Eq. 23), bit for bit.
+
+    A pair's crossing point is monotone in both x's, and so is each rounded operation
+    of its formula, so the cross-section's ends are the crossings of the extreme feet
+    of the two sides: no loop over the pairs.
+    """
+    if not left or not right:
+        return -math.inf
+    w = y_left - y_right
+    a = (min(left) * -y_right + min(right) * y_left) / w  # _cross_section's expression
+    b = (max(left) * -y_right + max(right) * y_left) / w
+    return min(b, -a)
 
 
 def longitudinal_margins(

@@ -6,7 +6,11 @@ import math
 
 import numpy as np
 
-from creep_env.margins import longitudinal_margin, longitudinal_margins
+from creep_env.margins import (
+    longitudinal_margin,
+    longitudinal_margin_sides,
+    longitudinal_margins,
+)
 
 
 def test_batched_equals_scalar_bit_for_bit() -> None:
@@ -34,3 +38,15 @@ def test_equal_offsets_per_side_take_the_reduction_and_stay_exact() -> None:
     for r in range(3000):
         want = longitudinal_margin([(float(x[r, i]), y[i]) for i in range(6) if down[r, i]])
         assert got[r] == want
+
+
+def test_sides_equals_scalar_bit_for_bit() -> None:
+    rng = np.random.default_rng(2)
+    for _ in range(5000):
+        k_l, k_r = rng.integers(0, 4, 2)
+        left = rng.uniform(-3, 3, k_l).tolist()
+        right = rng.uniform(-3, 3, k_r).tolist()
+        if rng.random() < 0.2 and left and right:
+            right[0] = left[0]
+        pts = [(x, 0.25) for x in left] + [(x, -0.25) for x in right]
+        assert longitudinal_margin_sides(left, right, 0.25, -0.25) == longitudinal_margin(pts)

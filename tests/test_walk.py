@@ -94,6 +94,7 @@ def test_return_is_the_floored_minimum_margin_over_the_window(beta: float) -> No
             assert total == pytest.approx(-1.0, abs=1e-12)
         else:
             survived += 1
+            assert math.isfinite(info["margin"])
             assert info["time"] == pytest.approx(6.0)
             assert total == pytest.approx(max(info["margin"], -1.0), abs=1e-12)
     assert survived > 0

@@ -33,13 +33,13 @@ def _compare(beta: float, seed: int, steps: int, n_envs: int = 32, std: float = 
                 ends += 1
                 assert np.array_equal(o, info["final_obs"][k])
                 assert inf["fell"] == info["final_info"]["fell"][k]
-                if inf["margin"] is None:
+                if inf["fell"]:
                     assert np.isnan(info["final_info"]["margin"][k])
                 else:
                     assert inf["margin"] == info["final_info"]["margin"][k]
                 o, _ = env.reset(options={"positions": vec.p[k].tolist()})
             assert np.array_equal(o, obs[k]), k
-            assert (inf.get("leg") or 0) == info["leg"][k] or d
+            assert inf["leg"] == info["leg"][k] or d
     return ends
 
 

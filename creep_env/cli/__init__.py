@@ -23,6 +23,7 @@ _COMMAND_MODULES = (
     "creep_env.cli.agents",
     "creep_env.cli.physics",
     "creep_env.cli.sweep",
+    "creep_env.cli.walk",
 )
 
 

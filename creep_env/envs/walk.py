@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
-from creep_env.margins import longitudinal_margin
+from creep_env.margins import longitudinal_margin, longitudinal_margin_sides
 
 __all__ = [
     "CreepingGaitWalkEnv",
@@ -164,6 +164,15 @@ class WalkTask:
         self.optimum: float | None = None if best is None else best[0]
         self.optimum_period: float | None = None if best is None else best[1]
         self.obs_dim = 6 * n + 4
+        self.left = tuple(i for i in range(n) if self.delta[i] > 0.0)
+        self.right = tuple(i for i in range(n) if self.delta[i] < 0.0)
+        ys_l = {self.delta[i] for i in self.left}
+        ys_r = {self.delta[i] for i in self.right}
+        self.sides: tuple[float, float] | None = (
+            (ys_l.pop(), ys_r.pop()) if len(ys_l) == 1 and len(ys_r) == 1 else None
+        )
+        """The lateral offsets of the two sides (Eq. 23: one each in every LegGeometry);
+        None would take the general ``longitudinal_margin``."""
 
     def action_space(self) -> spaces.Box:
         """``Box(-1, 1, (2,), float32)``: stance fraction and next landing spot."""
@@ -189,10 +198,11 @@ class WalkTask:
     def decode(self, leg: int, x: float, action: Any) -> tuple[float, float]:
         """``(lift-off x, landing x)`` of leg index ``leg``, now at ``x``, for a Box action
         (clipped): stance fraction and landing spot (see the Action Space table)."""
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (2,):
-            raise ValueError(f"action must have 2 entries, got shape {np.shape(action)}")
-        a0, a1 = float(a[0]), float(a[1])
+        try:
+            a0, a1 = action.tolist() if isinstance(action, np.ndarray) else action
+            a0, a1 = float(a0), float(a1)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must have 2 entries, got {action!r}") from None
         if not (math.isfinite(a0) and math.isfinite(a1)):
             raise ValueError(f"action {[a0, a1]} is not finite")
         a0 = min(1.0, max(-1.0, a0))
@@ -226,8 +236,8 @@ def cycle_summary(
     out: dict[str, Any] = {
         "sequence": None,
         "periodic": False,
-        "period": None,
-        "duty_factor": None,
+        "period": 0.0,
+        "duty_factor": 0.0,
         "gait": None,
     }
     if len(td1) < 2:
@@ -240,7 +250,7 @@ def cycle_summary(
     lifts = [e[1] for e in cycle if e[2] == 0]
     out["sequence"] = "1" + "".join(str(leg) for leg in tds[:-1])
     out["period"] = period
-    out["duty_factor"] = 1.0 - len(lifts) * swing / (n_legs * period) if period > 0 else None
+    out["duty_factor"] = 1.0 - len(lifts) * swing / (n_legs * period) if period > 0 else 0.0
     if len(td1) >= 3 and period > 0:
         ka = td1[-3]
         t_a = events[ka][0]
@@ -390,22 +400,24 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Info
 
-    Plain JSON values; margins in length units, unfloored:
+    Each key keeps one type (floats stay floats: ``inf`` / ``0`` where undefined), so
+    that ``SyncVectorEnv`` can batch them; margins in length units, unfloored:
 
     * ``time``: the time of this decision point.
-    * ``leg``: the leg (1..n) that decides next.
-    * ``margin``: minimum margin over the scored window so far; None before it or for ``-inf``.
-    * ``margin_now``: margin of the current support at this instant; None for ``-inf``.
+    * ``leg``: the leg (1..n) that decides next; 0 when the episode is over.
+    * ``margin``: minimum margin over the scored window so far (``-inf`` after a fall);
+      ``inf`` (the minimum of nothing) before the window.
+    * ``margin_now``: margin of the current support at this instant (``-inf``: no straddle).
     * ``optimum``: best steady-state margin (``walk_optimum``); None if unknown.
     * ``fell``: whether the episode ended in a fall (the pattern did not straddle the axis).
     * ``sequence``: footfall sequence of the last complete cycle (Table I convention).
     * ``periodic``: the last two cycles are the same (events, times, places to 1e-6).
-    * ``period``: length of the last cycle (time = stride length).
-    * ``duty_factor``: of the last cycle, ``1 - swings (1 - beta)/(n T)``.
+    * ``period``: length of the last cycle (time = stride length); 0 before one.
+    * ``duty_factor``: of the last cycle, ``1 - swings (1 - beta)/(n T)``; 0 before one.
     * ``gait``: the last cycle as a gait formula dict in strides (when each leg stepped once).
 
     The cycle keys (``sequence`` .. ``gait``) are computed at the end of an episode, and
-    at every step with ``full_info=True``; otherwise they are None / False.
+    at every step with ``full_info=True``; otherwise they are None / False / 0.
 
     ## Arguments
 
@@ -477,6 +489,9 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self.queue: list[int] = []
         """Legs (indices) that touched down at this instant and still have to decide."""
         self.events: list[Event] = []
+        self._cache: tuple[tuple[Any, ...], float] = ((), 0.0)
+        """The last margin computed, keyed by time and support (the anchors change only
+        at a touchdown, which changes the support)."""
         self._min = math.inf
         self._score: float | None = None
         self._done = True
@@ -498,6 +513,7 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self.t = 0.0
         self.events = []
         self.queue = []
+        self._cache = ((), 0.0)
         for i in range(n):
             self.p[i] = pos[i]
             self.td_t[i] = 0.0
@@ -543,47 +559,82 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         return pos, left
 
     def _margin(self, t: float) -> float:
-        d = self.task.delta
-        return longitudinal_margin([(self.p[i] - t, d[i]) for i in range(self._n) if self.down[i]])
+        key = (t, *self.down)
+        if key == self._cache[0]:
+            return self._cache[1]
+        task, p, down = self.task, self.p, self.down
+        if task.sides is None:
+            d = task.delta
+            m = longitudinal_margin([(p[i] - t, d[i]) for i in range(self._n) if down[i]])
+        else:
+            m = longitudinal_margin_sides(
+                [p[i] - t for i in task.left if down[i]],
+                [p[i] - t for i in task.right if down[i]],
+                *task.sides,
+            )
+        self._cache = (key, m)
+        return m
 
     def _observation(self, m: float) -> ObsArray:
         task, n, t = self.task, self._n, self.t
-        obs = np.zeros(task.obs_dim, dtype=np.float32)
+        lo, span, swing = task.lo, task.span, task.swing
+        pos = [0.0] * n
+        sup = [0.0] * n
+        prog = [0.0] * n
+        lift = [0.0] * n
+        since = [0.0] * n
+        who = [0.0] * n
+        queue = self.queue
         for i in range(n):
-            span, lo = task.span[i], task.lo[i]
             if self.down[i]:
-                x = self.p[i] - t
-                obs[n + i] = 1.0
-                obs[4 * n + i] = min(1.0, max(0.0, (t - self.td_t[i]) / span))
+                u = (self.p[i] - t - lo[i]) / span[i]
+                sup[i] = 1.0
+                v = (t - self.td_t[i]) / span[i]
+                since[i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
+                if i not in queue:
+                    w = (self.lift_x[i] - lo[i]) / span[i]
+                    lift[i] = 1.0 if w > 1.0 else (w if w > 0.0 else 0.0)
             else:
-                x = self.target[i]
-                obs[2 * n + i] = min(1.0, max(0.0, (t - self.lift_t[i]) / task.swing))
-            obs[i] = min(1.0, max(0.0, (x - lo) / span))
-        for i in range(n):
-            if self.down[i] and i not in self.queue:
-                obs[3 * n + i] = min(1.0, max(0.0, (self.lift_x[i] - task.lo[i]) / task.span[i]))
-        if self.queue:
-            obs[5 * n + self.queue[0]] = 1.0
+                u = (self.target[i] - lo[i]) / span[i]
+                v = (t - self.lift_t[i]) / swing
+                prog[i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
+            pos[i] = 1.0 if u > 1.0 else (u if u > 0.0 else 0.0)
+        if queue:
+            who[queue[0]] = 1.0
         floor, top = task.margin_floor, task.margin_bound
-        obs[6 * n] = min(top, max(floor, m))
-        obs[6 * n + 1] = top if self._score is None else min(top, max(floor, self._min))
-        obs[6 * n + 2] = min(1.0, t / task.horizon)
-        obs[6 * n + 3] = 1.0 if t >= task.warmup else 0.0
-        return obs
+        low = top if self._score is None else min(top, max(floor, self._min))
+        frac = t / task.horizon
+        return np.array(
+            [
+                *pos,
+                *sup,
+                *prog,
+                *lift,
+                *since,
+                *who,
+                min(top, max(floor, m)),
+                low,
+                1.0 if frac > 1.0 else frac,
+                1.0 if t >= task.warmup else 0.0,
+            ],
+            dtype=np.float32,
+        )
 
     def _info(self, final: bool, m_now: float) -> dict[str, Any]:
         info: dict[str, Any] = {
             "time": self.t,
-            "leg": self.queue[0] + 1 if self.queue else None,
-            "margin": self._min if self._score is not None and math.isfinite(self._min) else None,
-            "margin_now": m_now if math.isfinite(m_now) else None,
+            "leg": self.queue[0] + 1 if self.queue else 0,
+            "margin": self._min,
+            "margin_now": m_now,
             "optimum": self.task.optimum,
             "fell": self._fell,
         }
         if final or self.full_info:
             info.update(cycle_summary(self.events, self._n, self.task.swing, self.task.delta))
         else:
-            info.update(sequence=None, periodic=False, period=None, duty_factor=None, gait=None)
+            info.update(
+                sequence=None, periodic=False, period=0.0, duty_factor=0.0, gait=None
+            )
         return info
 
     # ------------------------------------------------------------------- step
@@ -659,7 +710,11 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
                     fell = True
                     break
                 if t_next > warm:
-                    m = min(self._margin(max(t, warm)), self._margin(t_next))
+                    # the piece's start; its end only for the last piece: a lift-off at
+                    # the end of the others leaves a subset, whose margin is no larger
+                    m = self._margin(max(t, warm))
+                    if t_next == t_end:
+                        m = min(m, self._margin(t_next))
                     if m < lowest:
                         lowest = m
             self.t = t_next
@@ -691,11 +746,8 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         return (0.0 if self._score is None else self._score) - old
 
     def _straddles(self) -> bool:
-        d = self.task.delta
-        n = self._n
-        return any(self.down[i] and d[i] > 0.0 for i in range(n)) and any(
-            self.down[i] and d[i] < 0.0 for i in range(n)
-        )
+        down = self.down
+        return any(down[i] for i in self.task.left) and any(down[i] for i in self.task.right)
 
     def score_so_far(self) -> float | None:
         """The floored minimum margin of the scored window so far (None before it)."""

@@ -1,0 +1,83 @@
+"""``creep replay``: run a gait formula step by step in ``creep_env/CreepingGaitWalk-v0``.
+
+The scripted controller (``creep_env.envs.walk.GaitController``) lifts every foot where
+the formula lifts it and places it where the formula places it; the episode return
+(the minimum longitudinal margin over the scored window, in the env's units) is printed
+next to ``stride * min_longitudinal_margin`` of the formula. They agree to 1e-9 for
+every creeping gait that fits the workspaces (``tests/test_walk.py``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from creep_env.gait import GaitError
+
+__all__ = ["register"]
+
+
+def _number(text: str, name: str, kind: type) -> Any:
+    try:
+        value = kind(text)
+    except ValueError:
+        what = "an integer" if kind is int else "a number"
+        raise GaitError(f"{name} = {text!r} is not {what}") from None
+    return value
+
+
+def _cmd_replay(args: argparse.Namespace) -> int:
+    from creep_env.cli.core import read_gait
+    from creep_env.envs.walk import replay_gait
+
+    gait = read_gait(args.file)
+    cycles = _number(args.cycles, "--cycles", int)
+    if cycles < 1:
+        raise GaitError(f"--cycles {cycles} must be >= 1")
+    stride = _number(args.stride, "--stride", float)
+    res = replay_gait(gait, stride=stride, cycles=cycles)
+    rep = res.to_dict()
+    rep["stride"] = stride
+    rep["cycles"] = cycles
+    if args.json:
+        print(json.dumps(rep, indent=2, allow_nan=False))
+        return 0
+    m = rep["margin_longitudinal"]
+    print(
+        f"sequence             {res.sequence or '-'}   periodic={'yes' if res.periodic else 'no'}"
+    )
+    print(f"episode return       {res.episode_return:+.12f}   ({res.steps} steps, {cycles} cycles)")
+    if m is None:
+        print("formula margin       -inf (floored in the env)")
+    else:
+        print(f"formula margin       {m:+.12f}   (stride {stride:g} x min_longitudinal_margin)")
+        print(f"difference           {res.episode_return - max(m, -1.0):+.1e}")
+    if res.fell:
+        print("the machine fell: its support did not straddle the x axis")
+    return 0
+
+
+def register(sub: Any) -> None:
+    """Add ``replay`` to the ``creep`` parser."""
+    p = sub.add_parser(
+        "replay",
+        help="run a gait formula step by step in the walking env",
+        description="Run a regular gait formula (JSON, keys beta, gamma, delta, phi) in "
+        "creep_env/CreepingGaitWalk-v0 with the scripted controller and print the episode "
+        "return next to the formula's exact minimum longitudinal margin.",
+    )
+    p.add_argument("file", nargs="?", default="-", help="JSON file, or - for stdin (default)")
+    p.add_argument("--cycles", default="3", metavar="N", help="cycles to walk (default 3)")
+    p.add_argument(
+        "--stride",
+        default="1",
+        metavar="L",
+        help="stride in env units (default 1); the env's swing is L (1 - beta)",
+    )
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print JSON: return, margin_longitudinal, sequence, periodic, fell, steps",
+    )
+    p.set_defaults(handler=_cmd_replay)
