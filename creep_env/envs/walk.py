@@ -632,9 +632,7 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         if final or self.full_info:
             info.update(cycle_summary(self.events, self._n, self.task.swing, self.task.delta))
         else:
-            info.update(
-                sequence=None, periodic=False, period=0.0, duty_factor=0.0, gait=None
-            )
+            info.update(sequence=None, periodic=False, period=0.0, duty_factor=0.0, gait=None)
         return info
 
     # ------------------------------------------------------------------- step
