@@ -17,6 +17,7 @@ import importlib.util
 import sys
 from collections.abc import Sequence
 from types import ModuleType
+from typing import Any
 
 from creep_env.gait import EVENT_TOL, GaitError, GaitFormula, gait_name
 from creep_env.margins import (
@@ -25,9 +26,18 @@ from creep_env.margins import (
     min_longitudinal_margin,
     min_static_margin,
 )
-from creep_env.scores import score
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> Any:
+    """``creep_env.score`` (``creep_env.scores.score``), imported on first use."""
+    if name == "score":
+        from creep_env.scores import score
+
+        return score
+    raise AttributeError(f"module 'creep_env' has no attribute {name!r}")
+
 
 __all__ = [
     "EVENT_TOL",

@@ -116,3 +116,15 @@ def test_module_prefix_id_and_scalar_types() -> None:
     assert score(ENV_ID, 0.0, beta=0.9) == a
     ref = score_refs()[ENV_ID]
     assert score(ENV_ID, ref.random[0]) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_mujoco_optimum_is_the_oracle_gait_walked() -> None:
+    """The MuJoCo task's score 1 is the measured return of the oracle's gait: one
+    episode, so a change of the physics shows here (rerun the --write command)."""
+    pytest.importorskip("mujoco")
+    ref = score_refs()[MUJOCO_ENV_ID]
+    env = gym.make(f"creep_env:{MUJOCO_ENV_ID}")
+    env.reset(seed=0)
+    _, reward, *_ = env.step(_optimum_action(env, 0.9))
+    assert float(reward) == pytest.approx(ref.optimum[0], abs=1e-9)
+    assert score(MUJOCO_ENV_ID, float(reward)) == pytest.approx(1.0, abs=1e-6)
