@@ -61,6 +61,8 @@ class CreepingGaitSB3VecEnv(VecEnv):
             raise ValueError("pass either venv or keywords to build one, not both")
         if not isinstance(venv, CreepingGaitVectorEnv):
             raise ValueError(f"venv must be a CreepingGaitVectorEnv, got {type(venv).__name__}")
+        if venv.autoreset_mode != gym.vector.AutoresetMode.SAME_STEP:
+            raise ValueError("the SB3 adapter needs a vector env with autoreset_mode SAME_STEP")
         self.venv = venv
         self.actions: NDArray[np.float32] | None = None
         super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)

@@ -12,12 +12,23 @@ per-beta constants are scalars. Otherwise (raw encoding, static reward, ``full_i
 vectorization_mode="vector_entry_point", **env_kwargs)`` builds it; it takes the single
 environment's keywords (``full_info`` has another meaning here, see below).
 
-Autoreset (``metadata["autoreset_mode"] == AutoresetMode.SAME_STEP``): every step ends
-every sub-environment's episode (``terminated`` all True, ``truncated`` all False) and
-starts the next one at once, so the observation returned by ``step`` is the *next*
-episode's context; the finished episode's observation is ``info["final_obs"]``
-(``(N, 1)`` float32) and its results are in ``info["final_info"]``. ``reset`` is needed
-once, before the first step.
+Autoreset, ``autoreset_mode=`` (``metadata["autoreset_mode"]``), as Gymnasium's own vector
+envs:
+
+* ``AutoresetMode.SAME_STEP`` (default): every step ends every sub-environment's episode
+  (``terminated`` all True, ``truncated`` all False) and starts the next one at once, so
+  the observation returned by ``step`` is the *next* episode's context; the finished
+  episode's observation is ``info["final_obs"]`` (``(N, 1)`` float32) and its results
+  are in ``info["final_info"]``. Every step is a finished episode.
+* ``AutoresetMode.NEXT_STEP``: a step that evaluates gaits returns the finished
+  episodes' observations, ``terminated`` all True and the episodes' results as the info
+  itself (the keys of ``final_info`` below); the *next* step ignores its actions and
+  resets every sub-environment (reward 0, ``terminated`` all False, info ``{"beta"}``),
+  so half of all steps are resets. This is the mode Gymnasium's vector wrappers that
+  keep statistics of observations (``NormalizeObservation``, ``TransformObservation``,
+  ...) require.
+
+``reset`` is needed once, before the first step.
 
 Info of ``step`` (dict of arrays, cheap):
 
@@ -70,6 +81,8 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         num_envs: number of sub-environments N >= 1.
         full_info: add the per-env info dicts of the single environment (slow); their
             ``margin_static`` is computed too (``static_info`` follows ``full_info``).
+        autoreset_mode: ``AutoresetMode.SAME_STEP`` (default) or ``NEXT_STEP`` (or their
+            values ``"SameStep"``, ``"NextStep"``); see the module.
         **settings: the other settings of ``CreepingGaitEnv`` (``creep_env.spec.TaskSpec``;
             no ``static_info``, no ``render_mode``).
     """
@@ -84,11 +97,26 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         num_envs: int = 1,
         *,
         full_info: bool = False,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.SAME_STEP,
         render_mode: str | None = None,
         **settings: Any,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
+        modes = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
+        try:
+            mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            mode = None
+        if mode not in modes:
+            raise ValueError(
+                f"autoreset_mode = {autoreset_mode!r}; choose AutoresetMode.SAME_STEP or "
+                "AutoresetMode.NEXT_STEP (every episode lasts one step, so DISABLED has no use)"
+            )
+        self.autoreset_mode: AutoresetMode = modes[modes.index(mode)]
+        self.metadata = {**type(self).metadata, "autoreset_mode": self.autoreset_mode}
+        self._pending_reset = False
+        """NEXT_STEP: the last step ended the episodes; the next step resets them."""
         if render_mode is not None:
             raise ValueError("the vector environment does not render; use the single env")
         who = "the vector CreepingGait-v0"
@@ -135,7 +163,15 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             seed = seed[0] if seed else None
         super().reset(seed=seed)
         self._beta = self._contexts(options)
-        return self._beta.astype(np.float32)[:, None], {"beta": self._beta.copy()}
+        self._pending_reset = False
+        return self._beta.astype(np.float32)[:, None], self._reset_info()
+
+    def _reset_info(self) -> dict[str, Any]:
+        assert self._beta is not None
+        info: dict[str, Any] = {"beta": self._beta.copy()}
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            info["_beta"] = np.ones(self.num_envs, dtype=np.bool_)
+        return info
 
     def step(
         self, actions: NDArray[np.float32]
@@ -146,10 +182,22 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         NDArray[np.bool_],
         dict[str, Any],
     ]:
-        """Evaluate N gaits, end the N episodes and start the next N (same-step autoreset)."""
+        """Evaluate N gaits and end the N episodes; SAME_STEP: start the next N at once;
+        NEXT_STEP: the following call starts them (and ignores its actions)."""
         beta = self._beta
         if beta is None:
             raise RuntimeError("call reset() before step()")
+        n = self.num_envs
+        if self._pending_reset:  # NEXT_STEP: this step only resets
+            self._pending_reset = False
+            self._beta = self._contexts(None)
+            return (
+                self._beta.astype(np.float32)[:, None],
+                np.zeros(n),
+                np.zeros(n, dtype=np.bool_),
+                np.zeros(n, dtype=np.bool_),
+                self._reset_info(),
+            )
         task = self.task
         beta_scalar = self._beta_scalar
         slow = task.reward_kind == "static" or self.full_info
@@ -182,10 +230,13 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             final["regret"] = optimum * task.scale - reward
         if gaits is not None and self.full_info:
             final["infos"] = [task.evaluate_gait(gait)[1] for gait in gaits]
-        n = self.num_envs
         for key in list(final):
             final[f"_{key}"] = np.ones(n, dtype=np.bool_)
         old_obs = beta.astype(np.float32)[:, None]
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            self._pending_reset = True
+            terminated = np.ones(n, dtype=np.bool_)
+            return old_obs, reward, terminated, np.zeros(n, dtype=np.bool_), final
         self._beta = self._contexts(None)
         info: dict[str, Any] = {
             "beta": self._beta.copy(),
