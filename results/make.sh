@@ -2,7 +2,7 @@
 # Regenerates everything in results/ (run from the repository root, after `make demo`
 # or `make test` has created .venv): the PPO experiment of results/README.md
 # (runs/experiment/, gitignored; finished runs are skipped, so this resumes) and the
-# hexapod study of results/hexapod/README.md.
+# hexapod study of results/hexapod/README.md and the insect gaits of results/insects/README.md.
 set -e
 C=.venv/bin/creep
 E=runs/experiment
@@ -16,3 +16,4 @@ $C compare $E/ppo_ordered $E/ppo_ordered_sb3_defaults --out results/ablations
 $C evaluate $E/ppo_ordered/beta=0.85/seed_0 --out results/gait_fixed_beta
 $C evaluate $E/ppo_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/gait_contextual
 sh results/hexapod/make.sh
+sh results/insects/make.sh
