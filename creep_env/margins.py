@@ -105,6 +105,18 @@ def longitudinal_margin_sides(
     return min(b, -a)
 
 
+def _side_extremes(
+    x: NDArray[np.float64], down: NDArray[np.bool_], cols: list[int]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Row-wise min and max of ``x`` over the supporting feet among ``cols`` (+-inf: none)."""
+    lo = np.where(down[:, cols[0]], x[:, cols[0]], math.inf)
+    hi = np.where(down[:, cols[0]], x[:, cols[0]], -math.inf)
+    for c in cols[1:]:
+        np.minimum(lo, np.where(down[:, c], x[:, c], math.inf), out=lo)
+        np.maximum(hi, np.where(down[:, c], x[:, c], -math.inf), out=hi)
+    return lo, hi
+
+
 def longitudinal_margins(
     x: NDArray[np.float64], y: Sequence[float], down: NDArray[np.bool_]
 ) -> NDArray[np.float64]:
@@ -129,14 +141,12 @@ def longitudinal_margins(
     b = np.full(rows, -math.inf)
     if len({y[i] for i in left}) == 1 and len({y[j] for j in right}) == 1:
         yl, yr = y[left[0]], y[right[0]]
-        xl, xr, dl, dr = x[:, left], x[:, right], down[:, left], down[:, right]
-        lo_l = np.where(dl, xl, math.inf).min(axis=1)
-        lo_r = np.where(dr, xr, math.inf).min(axis=1)
-        hi_l = np.where(dl, xl, -math.inf).max(axis=1)
-        hi_r = np.where(dr, xr, -math.inf).max(axis=1)
+        # column by column: numpy's reductions along a short axis are slow
+        lo_l, hi_l = _side_extremes(x, down, left)
+        lo_r, hi_r = _side_extremes(x, down, right)
         a = (lo_l * -yr + lo_r * yl) / (yl - yr)  # _cross_section's expression
         b = (hi_l * -yr + hi_r * yl) / (yl - yr)
-        straddles = np.isfinite(lo_l) & np.isfinite(lo_r)
+        straddles: NDArray[np.bool_] = np.isfinite(lo_l) & np.isfinite(lo_r)
     else:
         for i in left:
             for j in right:
@@ -144,7 +154,7 @@ def longitudinal_margins(
                 ok = down[:, i] & down[:, j]
                 np.minimum(a, np.where(ok, c, math.inf), out=a)
                 np.maximum(b, np.where(ok, c, -math.inf), out=b)
-        straddles = down[:, left].any(axis=1) & down[:, right].any(axis=1)
+        straddles = np.logical_and(down[:, left].any(axis=1), down[:, right].any(axis=1))
     for i in axis:
         np.minimum(a, np.where(down[:, i], x[:, i], math.inf), out=a)
         np.maximum(b, np.where(down[:, i], x[:, i], -math.inf), out=b)

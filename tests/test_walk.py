@@ -404,3 +404,12 @@ def test_docstring_arguments_table_matches_signature() -> None:
         assert p.default == ast.literal_eval(default)
         documented = eval(typ.replace("\\|", "|"), {"LegGeometry": LegGeometry})
         assert documented == p.annotation or typing.get_origin(p.annotation) is None, name
+
+
+def test_docs_walk_example_runs(capsys: pytest.CaptureFixture[str]) -> None:
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "walk.md").read_text(encoding="utf-8")
+    (block, *_) = re.findall(r"```python\n(.*?)```", doc, flags=re.S)
+    exec(compile(block, "docs/walk.md", "exec"), {})
+    assert "optimum +0.4250" in capsys.readouterr().out

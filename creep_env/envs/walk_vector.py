@@ -46,6 +46,22 @@ F = NDArray[np.float64]
 B = NDArray[np.bool_]
 
 
+def _any(a: B) -> B:
+    """Row-wise any over a few columns (faster than ``a.any(axis=1)`` for small n)."""
+    out = a[:, 0].copy()
+    for j in range(1, a.shape[1]):
+        out |= a[:, j]
+    return out
+
+
+def _min(a: F) -> F:
+    """Row-wise min over a few columns (faster than ``a.min(axis=1)`` for small n)."""
+    out = a[:, 0].copy()
+    for j in range(1, a.shape[1]):
+        np.minimum(out, a[:, j], out=out)
+    return out
+
+
 class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
     """``num_envs`` copies of ``CreepingGaitWalkEnv`` stepped as arrays (see the module).
 
@@ -100,8 +116,8 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         self.hi = np.array(task.hi)
         self.span = np.array(task.span)
         self.delta = task.delta
-        self._left = np.array([d > 0.0 for d in task.delta])
-        self._right = np.array([d < 0.0 for d in task.delta])
+        self._left_cols = list(task.left)
+        self._right_cols = list(task.right)
         self._rows = np.arange(N)
         self.t = np.zeros(N)
         self.p = np.zeros((N, n))
@@ -180,7 +196,7 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         return longitudinal_margins(self.p - t[:, None], self.delta, self.down)
 
     def _leg(self) -> NDArray[np.int64]:
-        out: NDArray[np.int64] = np.where(self.pend.any(axis=1), self.pend.argmax(axis=1) + 1, 0)
+        out: NDArray[np.int64] = np.where(_any(self.pend), self.pend.argmax(axis=1) + 1, 0)
         return out
 
     def _lift_due(self, rows: B, until: F) -> None:
@@ -191,31 +207,33 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
             self.land_t = np.where(due, t + self.task.swing, self.land_t)
             self.lift_t = np.where(due, t, self.lift_t)
 
-    def _observation(self, m: F) -> NDArray[np.float32]:
+    def _observation(self, m: F, rows: NDArray[np.intp] | None = None) -> NDArray[np.float32]:
+        """Observations of all rows, or of ``rows`` (``m``: their current margins)."""
         task, n = self.task, self._n
-        N = self.num_envs
-        t = self.t[:, None]
-        down = self.down
-        obs = np.zeros((N, task.obs_dim), dtype=np.float32)
-        x = np.where(down, self.p - t, self.target)
+        sel: Any = slice(None) if rows is None else rows
+        tt = self.t[sel]
+        t = tt[:, None]
+        down, pend = self.down[sel], self.pend[sel]
+        obs = np.zeros((tt.shape[0], task.obs_dim), dtype=np.float32)
+        x = np.where(down, self.p[sel] - t, self.target[sel])
         obs[:, 0:n] = np.minimum(1.0, np.maximum(0.0, (x - self.lo) / self.span))
         obs[:, n : 2 * n] = down
-        swing = np.minimum(1.0, np.maximum(0.0, (t - self.lift_t) / task.swing))
+        swing = np.minimum(1.0, np.maximum(0.0, (t - self.lift_t[sel]) / task.swing))
         obs[:, 2 * n : 3 * n] = np.where(down, 0.0, swing)
-        lift = np.minimum(1.0, np.maximum(0.0, (self.lift_x - self.lo) / self.span))
-        obs[:, 3 * n : 4 * n] = np.where(down & ~self.pend, lift, 0.0)
-        since = np.minimum(1.0, np.maximum(0.0, (t - self.td_t) / self.span))
+        lift = np.minimum(1.0, np.maximum(0.0, (self.lift_x[sel] - self.lo) / self.span))
+        obs[:, 3 * n : 4 * n] = np.where(down & ~pend, lift, 0.0)
+        since = np.minimum(1.0, np.maximum(0.0, (t - self.td_t[sel]) / self.span))
         obs[:, 4 * n : 5 * n] = np.where(down, since, 0.0)
-        leg = self._leg()
-        has = leg > 0
-        obs[self._rows[has], 5 * n + leg[has] - 1] = 1.0
+        has = _any(pend)
+        leg = pend.argmax(axis=1)
+        obs[np.flatnonzero(has), 5 * n + leg[has]] = 1.0
         floor, top = task.margin_floor, task.margin_bound
         obs[:, 6 * n] = np.minimum(top, np.maximum(floor, m))
         obs[:, 6 * n + 1] = np.where(
-            np.isnan(self.score), top, np.minimum(top, np.maximum(floor, self.low))
+            np.isnan(self.score[sel]), top, np.minimum(top, np.maximum(floor, self.low[sel]))
         )
-        obs[:, 6 * n + 2] = np.minimum(1.0, self.t / task.horizon)
-        obs[:, 6 * n + 3] = self.t >= task.warmup
+        obs[:, 6 * n + 2] = np.minimum(1.0, tt / task.horizon)
+        obs[:, 6 * n + 3] = tt >= task.warmup
         return obs
 
     # ------------------------------------------------------------------- step
@@ -244,7 +262,7 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         self.lift_x[rows, k] = np.minimum(x, np.maximum(lo, lift))
         self.target[rows, k] = lo + self.span[k] * (0.5 * (a[:, 1] + 1.0))
         self.pend[rows, k] = False
-        walk: B = np.logical_not(self.pend.any(axis=1))
+        walk: B = np.logical_not(_any(self.pend))
         reward = np.zeros(N)
         if walk.any():
             reward = self._advance(walk)
@@ -252,8 +270,8 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         m_now = self._margins(self.t)
         m_now[self.fell] = -math.inf
         info: dict[str, Any] = {}
+        obs = self._observation(m_now)
         if done.any():
-            final_obs = self._observation(m_now)
             ended = done.copy()
             margin = np.where(self.fell | np.isnan(self.score), math.nan, self.low)
             final = {
@@ -264,14 +282,16 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
             }
             for key in list(final):
                 final[f"_{key}"] = ended
-            info["final_obs"] = final_obs
+            info["final_obs"] = obs.copy()
             info["_final_obs"] = ended
             info["final_info"] = final
             info["_final_info"] = ended
             idx = np.flatnonzero(done)
             self._start_rows(idx, self._random_rows(idx.size), np.zeros((idx.size, self._n)))
-            m_now[idx] = self._margins(self.t)[idx]
-        obs = self._observation(m_now)
+            m_new = longitudinal_margins(
+                self.p[idx] - self.t[idx, None], self.delta, self.down[idx]
+            )
+            obs[idx] = self._observation(m_new, idx)
         info["leg"] = self._leg()
         info["time"] = self.t.copy()
         return obs, reward, done, np.zeros(N, dtype=np.bool_), info
@@ -286,12 +306,12 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         active = walk.copy()
         while active.any():
             t = self.t
-            t_end = np.minimum(horizon, np.where(self.down, math.inf, self.land_t).min(axis=1))
-            r = np.where(self.down, self.p - self.lift_x, math.inf).min(axis=1)
+            t_end = np.minimum(horizon, _min(np.where(self.down, math.inf, self.land_t)))
+            r = _min(np.where(self.down, self.p - self.lift_x, math.inf))
             t_next = np.minimum(t_end, r)
             t_next = np.where(t_next >= t_end - tol, t_end, t_next)
             piece = active & (t_next > t)
-            straddle = (self.down & self._left).any(axis=1) & (self.down & self._right).any(axis=1)
+            straddle = _any(self.down[:, self._left_cols]) & _any(self.down[:, self._right_cols])
             newly = piece & ~straddle
             fell |= newly
             scored = piece & straddle & (t_next > warm)
