@@ -17,3 +17,10 @@ $C evaluate $E/ppo_ordered/beta=0.85/seed_0 --out results/gait_fixed_beta
 $C evaluate $E/ppo_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/gait_contextual
 sh results/hexapod/make.sh
 sh results/insects/make.sh
+# MuJoCo physics (issue 14; docs/physics.md): optimal gaits walked, Theorem 1 probes,
+# the validity map, the physics reward against the kinematic one
+P=.venv/bin/python
+$P results/physics/walk_table.py --out results/physics/walk_table
+$P results/physics/theorem1_probe.py --out results/physics/theorem1_probe
+$P results/physics/validity_map.py --out results/physics/validity_map
+$P results/physics/reward_rank.py --out results/physics/reward_rank

@@ -16,6 +16,7 @@ from gymnasium.utils.env_checker import check_env
 import creep_env.envs
 from creep_env.envs.encodings import make_encoding
 from creep_env.geometry import LegGeometry
+from creep_env.margins import min_static_margin
 from creep_env.physics.env import CreepingGaitMujocoEnv
 from creep_env.physics.walk import walk
 
@@ -62,14 +63,28 @@ def test_crawl_scores_its_measured_margin() -> None:
     env.close()
 
 
-def test_tipping_gait_scores_negative_with_the_flag() -> None:
+def test_tipping_gait_scores_no_more_than_its_kinematic_margin() -> None:
     env = CreepingGaitMujocoEnv(cycles=1.0)
     env.reset(seed=0)
     _, reward, _, _, info = env.step(SEQ_1324)
     assert info["sequence"] == "1324"
-    assert info["tipped"] is True
-    assert float(reward) < 0.0
-    assert info["kinematic_margin_longitudinal"] < 0.0
+    assert info["tipped"] is True and info["stable"] is False
+    kin = info["kinematic_margin_longitudinal"]
+    assert kin < 0.0
+    # the fall is not spared the rest of its cycle: the formula scores it
+    assert float(reward) == pytest.approx(max(kin, -1.0))
+    env.close()
+
+
+@pytest.mark.parametrize("beta", [0.76, 0.95, 0.99])
+def test_the_crawl_is_never_floored(beta: float) -> None:
+    from creep_env.paper import eq78_gait
+
+    env = CreepingGaitMujocoEnv(cycles=1.0, period_s=2.0)
+    env.reset(options={"beta": beta})
+    reward, info = env.score(eq78_gait(beta))
+    assert info["stable"] and not info["floored"]
+    assert abs(reward - (beta - 0.75)) <= 0.01  # Eq. 78: beta - 3/4
     env.close()
 
 
@@ -80,9 +95,10 @@ def test_reward_matches_a_direct_rollout_of_the_decoded_gait() -> None:
     _, reward, _, _, info = env.step(action)
     gait = env.encoding.decode(action, 0.85)
     direct = walk(gait, 0.5)
-    expected = max(direct.min_margin_static, -1.0)
-    if direct.tipped and not expected < 0.0:
-        expected = -1.0
+    if direct.stable:
+        expected = max(direct.min_margin_static, -1.0)
+    else:
+        expected = max(min(min_static_margin(gait), 0.0), -1.0)
     assert float(reward) == pytest.approx(expected)
     assert info["tipped"] == direct.tipped
     env.close()
@@ -129,3 +145,31 @@ def test_bad_arguments_raise() -> None:
         CreepingGaitMujocoEnv(cycles=0)
     with pytest.raises(ValueError, match="render_mode"):
         CreepingGaitMujocoEnv(render_mode="human")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("beta", [0.8, 0.98])
+def test_physics_ranks_stable_gaits_like_the_formula(beta: float) -> None:
+    # random actions with a positive kinematic margin (the unstable ones score their
+    # kinematic margin by construction); results/physics/reward_rank.py runs 30 per beta
+    from scipy.stats import spearmanr
+
+    phys = CreepingGaitMujocoEnv(period_s=2.0)
+    kine = gym.make("creep_env/CreepingGait-v0").unwrapped
+    rng = np.random.default_rng(3)
+    ph: list[float] = []
+    ki: list[float] = []
+    while len(ph) < 10:
+        action = rng.uniform(-1.0, 1.0, phys.action_space.shape).astype(np.float32)
+        kine.reset(options={"beta": beta})
+        rk = float(kine.step(action)[1])
+        if not rk > 0.0:
+            continue
+        phys.reset(options={"beta": beta})
+        _, rp, _, _, info = phys.step(action)
+        assert info["stable"]
+        ph.append(float(rp))
+        ki.append(rk)
+    assert float(spearmanr(ph, ki).statistic) >= 0.95
+    assert max(abs(a - b) for a, b in zip(ph, ki, strict=True)) <= 0.01
+    phys.close()

@@ -114,3 +114,42 @@ def test_env_renders_rgb_array(machine_and_renderer: tuple[Machine, FrameRendere
     assert before.shape == after.shape == (HEIGHT, WIDTH, 3)
     assert float(after.std()) > 10.0
     env.close()
+
+
+def test_annotated_frame_numbers_the_legs_and_shows_the_plan_view(
+    machine_and_renderer: tuple[Machine, FrameRenderer],
+) -> None:
+    from creep_env.physics.render import INSET_FRACTION, walk_caption
+
+    machine, renderer = machine_and_renderer
+    gait = eq78_gait(0.9)
+    machine.pose(probe_pose(gait, 0.45, machine.spec))
+    machine.step(50)
+    plain = renderer.render()
+    caption = walk_caption(gait, 0.45, machine, 4.0)
+    assert caption[0].startswith("sequence 1423 (crawl)") and "t = 0.450 cycle" in caption[1]
+    assert "margin +0.2" in caption[2]  # Eq. 78 at t = 0.45: 0.2 strides
+    img = renderer.render(caption)
+    feet = renderer.project(machine.foot_positions())
+    assert np.all(
+        (feet[:, 0] > 0) & (feet[:, 0] < WIDTH) & (feet[:, 1] > 0) & (feet[:, 1] < HEIGHT)
+    )
+    side = int(INSET_FRACTION * HEIGHT)
+    inset = img[HEIGHT - side - 6 : HEIGHT - 6, WIDTH - side - 6 : WIDTH - 6]
+    assert _count(inset, "yellow") > 5 and _count(inset, "green") > 20  # COG, pattern
+    assert np.any(img[:40, : WIDTH // 2] != plain[:40, : WIDTH // 2])  # the caption
+    x, y = (int(v) for v in feet[0])
+    label = (slice(max(0, y - 25), y), slice(x, min(WIDTH, x + 20)))
+    assert np.any(img[label] != plain[label])  # leg 1's number beside its foot
+
+
+def test_a_single_contact_is_marked(
+    machine_and_renderer: tuple[Machine, FrameRenderer],
+) -> None:
+    machine, renderer = machine_and_renderer
+    feet = probe_pose(eq78_gait(0.9), 0.45, machine.spec)
+    feet[1:, 2] = 0.04  # only leg 1 down
+    machine.pose(feet)
+    machine.step(10)  # falling onto its one foot
+    assert list(machine.contact_points()) == [1]
+    assert _count(renderer.render(), "red") > 5

@@ -75,19 +75,26 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Rewards
 
-    ``reward = max(m, margin_floor)`` where ``m`` is the minimum over the rollout of
-    the measured longitudinal margin (Def. 10; ``reward="static"``: the static margin,
-    Def. 4), in strides, sampled every 10 ms away from the footfall events. If the
-    machine tips (``info["tipped"]``: body tilt above 0.05 rad or the body on the
-    floor) ``m`` also includes the margin measured at the moment of tipping, and a
-    tip without a measured negative margin scores ``margin_floor``: a tipping gait
-    never scores above zero. No shaping.
+    ``reward = max(m, margin_floor)``. If the machine walks the episode statically
+    stable (``info["stable"]``: no tip, and the measured longitudinal margin never
+    below zero), ``m`` is the minimum over the rollout of the measured longitudinal
+    margin (Def. 10; ``reward="static"``: the static margin, Def. 4), in strides,
+    sampled every 0.001 cycles away from the footfall events
+    (``creep_env.physics.walk``). Otherwise the machine tipped (``info["tipped"]``:
+    body tilt above 0.05 rad or the body on the floor) or rocked with its COG outside
+    the measured support pattern: what follows is a fall, not the gait, and the whole
+    episode is scored by the formula, ``m = min(kinematic minimum margin, 0)``. So an
+    unstable gait never scores above its kinematic margin (nor above zero), and one
+    that tips early is not spared the rest of its cycle. No shaping. Over random creeping gaits
+    the reward ranks gaits as CreepingGait-v0 does (Spearman >= 0.95 at each beta,
+    ``results/physics/reward_rank.md``).
 
     ## Starting State
 
     As CreepingGait-v0: beta is ``beta`` or drawn from ``beta_range`` with
     ``self.np_random``; ``reset(options={"beta": b})`` sets it. The machine starts
-    each rollout motionless in the gait's ``t = 0`` pose.
+    each rollout at rest in the gait's pose at ``walk.start_time(gait)`` and is
+    launched at walking speed (``Machine.launch``).
 
     ## Episode End
 
@@ -96,7 +103,8 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     ## Info
 
     ``step`` returns: ``beta``; ``gait`` (dict of lists); ``sequence``; ``gait_name``;
-    ``tipped``; ``tip_time`` (cycles, or None); ``margin_longitudinal`` and
+    ``tipped``; ``stable`` (no tip and no negative measured margin); ``tip_time``
+    (cycles, or None); ``margin_longitudinal`` and
     ``margin_static`` (measured minima, strides; None for ``-inf``); ``floored``;
     ``kinematic_margin_longitudinal`` and ``kinematic_margin_static`` (the formula's
     exact minima, for comparison); ``distance_strides`` (forward travel);
@@ -181,16 +189,18 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self.last_walk = None
         return np.array([beta], dtype=np.float32), {"beta": beta}
 
-    def reward_of(self, result: WalkResult) -> tuple[float, bool]:
-        """``(reward, floored)`` of a rollout (see Rewards)."""
+    def reward_of(self, result: WalkResult, gait: GaitFormula) -> tuple[float, bool]:
+        """``(reward, floored)`` of a rollout of ``gait`` (see Rewards)."""
         static = self.task.reward_kind == "static"
-        m = result.min_margin_static if static else result.min_margin_longitudinal
-        if result.tipped:
-            tip = result.tip_margin_static if static else result.tip_margin_longitudinal
-            if tip is not None:
-                m = min(m, tip)
-            if not m < 0.0:
-                m = -math.inf
+        if not result.stable:
+            # the machine tipped, or its COG left the measured support pattern: what
+            # follows is a fall or a rock on lifted feet, not the gait; the episode is
+            # scored by the formula, and an unstable gait never scores above its
+            # kinematic margin, nor above zero
+            kin = min_static_margin(gait) if static else min_longitudinal_margin(gait)
+            m = min(kin, 0.0)
+        else:
+            m = result.min_margin_static if static else result.min_margin_longitudinal
         floor = self.task.margin_floor
         floored = not m >= floor
         return (floor if floored else float(m)), floored
@@ -203,15 +213,22 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         if beta is None:
             raise gym.error.ResetNeeded("call reset() before step()")
         gait = self.encoding.decode(action, beta)
+        reward, info = self.score(gait)
+        info = {"beta": beta, **info}
+        return np.array([beta], dtype=np.float32), reward, True, False, info
+
+    def score(self, gait: GaitFormula) -> tuple[float, dict[str, Any]]:
+        """Walk ``gait`` in MuJoCo as ``step`` does; ``(reward, info)`` without
+        ``beta`` (any gait of the machine's legs, e.g. Eq. 78, not only decoded ones)."""
         result = walk(gait, self.cycles, machine=self.machine, period_s=self.period_s)
         self.last_walk = result
-        reward, floored = self.reward_of(result)
+        reward, floored = self.reward_of(result, gait)
         info: dict[str, Any] = {
-            "beta": beta,
             "gait": gait.to_dict(),
             "sequence": gait.sequence,
             "gait_name": gait.name,
             "tipped": result.tipped,
+            "stable": result.stable,
             "tip_time": result.tip_time,
             "margin_longitudinal": _json_float(result.min_margin_longitudinal),
             "margin_static": _json_float(result.min_margin_static),
@@ -223,7 +240,7 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
             "cycles": result.cycles,
             "sim_time_s": result.sim_time_s,
         }
-        return np.array([beta], dtype=np.float32), reward, True, False, info
+        return reward, info
 
     def _pose_for_render(self, gait: GaitFormula) -> None:
         spec = self.machine.spec

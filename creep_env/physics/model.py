@@ -251,7 +251,7 @@ def build_mjcf(spec: MachineSpec) -> str:
         name="body",
         type="box",
         size=_fmt(half_len, half_wid, half_th),
-        rgba="0.25 0.45 0.75 0.35",
+        rgba="0.25 0.45 0.75 0.25",
         mass="0",
         contype=str(_FOOT_GROUP),
     )
@@ -515,6 +515,11 @@ class Machine:
                 total += fn
                 moment += fn * np.asarray(con.pos[:2], dtype=np.float64)
         return moment / total if total > 0.0 else None
+
+    def body_half_size_m(self) -> tuple[float, float]:
+        """Half length and half width of the body box, metres."""
+        half_len, half_wid, _ = _body_box(self.spec)
+        return half_len, half_wid
 
     def to_strides(self, point: npt.NDArray[np.float64]) -> tuple[float, float]:
         """World floor point ``(x, y)`` in the frame of Def. 7 (origin at the COG's

@@ -19,12 +19,14 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from creep_env.gait import GaitError, GaitFormula
+from creep_env.margins import longitudinal_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.walk import PERIOD_S, WalkResult, walk
 
@@ -33,8 +35,10 @@ __all__ = [
     "VIDEO_SPEED",
     "FrameRenderer",
     "RenderError",
+    "annotate",
     "convex_hull",
     "record_walk",
+    "walk_caption",
     "write_video",
 ]
 
@@ -48,7 +52,11 @@ LEG_RADIUS_M = 0.004
 DECOR_EMISSION = 0.7
 CAMERA_DISTANCE_M = 1.3
 CAMERA_AZIMUTH_DEG = 135.0
-CAMERA_ELEVATION_DEG = -55.0
+CAMERA_ELEVATION_DEG = -30.0
+INSET_FRACTION = 0.36
+"""Side of the inset plan view, as a fraction of the frame height."""
+INSET_HALF_STRIDES = 1.6
+"""Half the width of the inset plan view, strides (around the COG)."""
 
 _STABLE_RGBA = np.array([0.1, 0.7, 0.2, 1.0], dtype=np.float32)
 _UNSTABLE_RGBA = np.array([0.85, 0.1, 0.1, 1.0], dtype=np.float32)
@@ -165,20 +173,175 @@ class FrameRenderer:
             ring = hull + hull[:1] if len(hull) >= 3 else hull
             for p, q in itertools.pairwise(ring):
                 self._add_segment(np.array([*p, z]), np.array([*q, z]), EDGE_RADIUS_M, rgba)
+        elif len(hull) == 1:  # one foot down: a red ring around it
+            ring_geom = self._add_geom(mujoco.mjtGeom.mjGEOM_CYLINDER, _UNSTABLE_RGBA)
+            if ring_geom is not None:
+                ring_geom.size[:] = (2.0 * EDGE_RADIUS_M, 2.0 * EDGE_RADIUS_M, 0.5 * z)
+                ring_geom.pos[:] = (hull[0][0], hull[0][1], 0.5 * z)
+        # swing feet: a thin plumb line to the floor shows how high each one is
+        for foot, clear in zip(m.foot_positions(), m.foot_clearances(), strict=True):
+            if clear > 0.003:
+                floor = np.array([foot[0], foot[1], z])
+                self._add_segment(foot, floor, 0.0012, _LEG_RGBA)
         disc = self._add_geom(mujoco.mjtGeom.mjGEOM_CYLINDER, _COG_RGBA)
         if disc is not None:
             disc.size[:] = (COG_DISC_RADIUS_M, COG_DISC_RADIUS_M, 0.5 * z)
             disc.pos[:] = (com[0], com[1], 0.5 * z)
         self._add_segment(com, np.array([com[0], com[1], z]), 0.0015, _COG_RGBA)
 
-    def render(self) -> npt.NDArray[np.uint8]:
-        """The current state as an ``(height, width, 3)`` uint8 RGB image."""
+    def render(self, caption: Sequence[str] | None = None) -> npt.NDArray[np.uint8]:
+        """The current state as an ``(height, width, 3)`` uint8 RGB image; with
+        ``caption`` (lines of text, e.g. from ``walk_caption``) the frame also gets
+        the leg numbers at the feet, the caption and the inset plan view
+        (``annotate``)."""
         body = self.machine.body_position()
         self._camera.lookat[:] = (body[0], body[1], 0.5 * max(body[2], 0.0))
         self._renderer.update_scene(self.machine.data, self._camera, self._option)
         self._renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
         self._decorate()
-        return np.asarray(self._renderer.render(), dtype=np.uint8)
+        frame = np.asarray(self._renderer.render(), dtype=np.uint8)
+        if caption is None:
+            return frame
+        return annotate(frame, self.machine, self.project(self.machine.foot_positions()), caption)
+
+    def project(self, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """``(k, 2)`` pixel coordinates (x right, y down) of world ``points`` ``(k, 3)``
+        in the last rendered view (NaN behind the camera)."""
+        cam = self._renderer.scene.camera[0]
+        pos = np.asarray(cam.pos, dtype=np.float64)
+        fwd = np.asarray(cam.forward, dtype=np.float64)
+        up = np.asarray(cam.up, dtype=np.float64)
+        right = np.cross(fwd, up)
+        rel = np.asarray(points, dtype=np.float64) - pos
+        z = rel @ fwd
+        near = float(cam.frustum_near)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = (rel @ right) * near / z
+            y = (rel @ up) * near / z
+        top, bottom = float(cam.frustum_top), float(cam.frustum_bottom)
+        w, h = self._renderer.width, self._renderer.height
+        half_w = float(cam.frustum_width) or 0.5 * (top - bottom) * w / h  # 0: the aspect
+        left = float(cam.frustum_center) - half_w
+        span_x = 2.0 * half_w
+        px = (x - left) / span_x * w
+        py = (top - y) / (top - bottom) * h
+        out = np.column_stack([px, py])
+        out[z <= 0.0] = np.nan
+        return out
+
+
+def walk_caption(gait: GaitFormula, t: float, machine: Machine, period_s: float) -> list[str]:
+    """Caption of a walking frame: the gait, the time in the cycle and the margin
+    measured now (longitudinal, Def. 10, of the measured support pattern)."""
+    pts = list(machine.support_points_strides().values())
+    lon = longitudinal_margin(pts)
+    margin = f"{lon:+.3f}" if math.isfinite(lon) else ("-inf" if lon < 0 else "+inf")
+    name = f" ({gait.name})" if gait.name else ""
+    betas = sorted(set(gait.beta))
+    beta = f"{betas[0]:g}" if len(betas) == 1 else "/".join(f"{b:g}" for b in gait.beta)
+    return [
+        f"sequence {gait.sequence}{name}, beta = {beta}",
+        f"t = {t % 1.0:.3f} cycle  ({t * period_s:5.2f} s, {period_s:g} s/cycle)",
+        f"margin {margin} strides (measured)",
+    ]
+
+
+def _font(size: int) -> Any:
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1: one bitmap size
+        return ImageFont.load_default()
+
+
+def annotate(
+    frame: npt.NDArray[np.uint8],
+    machine: Machine,
+    feet_px: npt.NDArray[np.float64],
+    caption: Sequence[str],
+) -> npt.NDArray[np.uint8]:
+    """Draw on ``frame``: the leg numbers at the feet (``feet_px``, pixels), the
+    ``caption`` at the top left and an inset plan view of the support pattern at
+    the bottom right, as in the paper's Fig. 1 and Fig. 3: the body, the legs from
+    hip to foot, feet on the floor filled and lifted ones open, the measured
+    support pattern (green with the COG inside, red outside) and the COG (yellow),
+    forward up."""
+    from PIL import Image, ImageDraw
+
+    img = Image.fromarray(frame)
+    draw = ImageDraw.Draw(img, "RGBA")
+    h, w = frame.shape[:2]
+    small = _font(max(10, h // 34))
+    for leg, (x, y) in enumerate(feet_px, start=1):
+        if not (math.isfinite(x) and math.isfinite(y)):
+            continue
+        tx, ty = x + 6, y - 22
+        draw.rectangle((tx - 2, ty - 1, tx + 12, ty + 15), fill=(255, 255, 255, 210))
+        draw.text((tx, ty), str(leg), fill=(0, 0, 0, 255), font=small)
+    big = _font(max(11, h // 30))
+    line_h = max(13, h // 26)
+    box_w = int(0.62 * w)
+    draw.rectangle((4, 4, box_w, 8 + line_h * len(caption)), fill=(255, 255, 255, 200))
+    for i, line in enumerate(caption):
+        draw.text((8, 6 + i * line_h), line, fill=(0, 0, 0, 255), font=big)
+    _draw_inset(img, machine, small)
+    return np.asarray(img, dtype=np.uint8)
+
+
+def _draw_inset(img: Any, machine: Machine, font: Any) -> None:
+    from PIL import Image, ImageDraw
+
+    w, h = img.size
+    side = int(INSET_FRACTION * h)
+    inset = Image.new("RGBA", (side, side), (255, 255, 255, 230))
+    draw = ImageDraw.Draw(inset, "RGBA")
+    x0 = y0 = 0
+    scale = side / (2.0 * INSET_HALF_STRIDES)
+    cx, cy = side / 2.0, side / 2.0
+
+    def px(p: tuple[float, float]) -> tuple[float, float]:  # plan (x fwd, y left) -> pixels
+        return cx - p[1] * scale, cy - p[0] * scale
+
+    lam = machine.spec.stride_m
+    body = machine.body_position()
+    hl, hw = machine.body_half_size_m()
+    corners = [(hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw)]
+    heading = machine.heading()
+    c, s = math.cos(heading), math.sin(heading)
+    world = [np.array([body[0] + c * a - s * b, body[1] + s * a + c * b]) for a, b in corners]
+    draw.polygon([px(machine.to_strides(p)) for p in world], fill=(90, 130, 200, 90))
+    support = machine.support_points_strides()
+    hull = convex_hull(list(support.values()))
+    inside = len(hull) >= 3 and all(
+        (q[0] - p[0]) * (-p[1]) - (q[1] - p[1]) * (-p[0]) > 0.0
+        for p, q in zip(hull, hull[1:] + hull[:1], strict=True)
+    )
+    colour = (30, 170, 60) if inside else (215, 30, 30)
+    if len(hull) >= 3:
+        draw.polygon([px(p) for p in hull], fill=(*colour, 70), outline=(*colour, 255))
+    elif len(hull) == 2:
+        draw.line([px(p) for p in hull], fill=(*colour, 255), width=3)
+    feet = machine.foot_positions()
+    hips = machine.hip_positions()
+    for leg in range(1, machine.n_legs + 1):
+        f = px(machine.to_strides(feet[leg - 1]))
+        hp = px(machine.to_strides(hips[leg - 1]))
+        draw.line([hp, f], fill=(110, 110, 110, 255), width=2)
+        r = max(3, side // 40)
+        box = (f[0] - r, f[1] - r, f[0] + r, f[1] + r)
+        if leg in support:
+            draw.ellipse(box, fill=(0, 0, 0, 255))
+        else:
+            draw.ellipse(box, outline=(0, 0, 0, 255), width=2)
+        draw.text((f[0] + r + 1, f[1] - 2 * r - 2), str(leg), fill=(0, 0, 0, 255), font=font)
+    r = max(3, side // 30)
+    draw.ellipse((cx - r, cy - r, cx + r, cy + r), fill=(255, 205, 0, 255), outline=(0, 0, 0))
+    draw.line([(x0 + 8, y0 + 22), (x0 + 8, y0 + 8)], fill=(0, 0, 0, 255), width=2)
+    draw.polygon([(x0 + 4, y0 + 12), (x0 + 12, y0 + 12), (x0 + 8, y0 + 5)], fill=(0, 0, 0, 255))
+    draw.text((x0 + 14, y0 + 4), f"plan, 1 stride = {lam:g} m", fill=(0, 0, 0, 255), font=font)
+    draw.rectangle((0, 0, side - 1, side - 1), outline=(0, 0, 0, 255))
+    img.paste(inset, (w - side - 6, h - side - 6), inset)
 
 
 def write_video(frames: Sequence[npt.NDArray[np.uint8]], path: str | Path, fps: float) -> Path:
@@ -239,10 +402,13 @@ def record_walk(
     speed: float = VIDEO_SPEED,
     width: int = FRAME_WIDTH_PX,
     height: int = FRAME_HEIGHT_PX,
+    annotated: bool = True,
 ) -> tuple[WalkResult, Path, int]:
     """Walk ``gait`` (see ``walk``) and write a video of it to ``path`` (.mp4 / .gif).
 
-    A frame is taken every ``speed / fps`` simulated seconds. Returns the rollout's
+    A frame is taken every ``speed / fps`` simulated seconds; ``annotated`` frames
+    carry the leg numbers, the time in the cycle, the current margin and the inset
+    plan view (``annotate``). Returns the rollout's
     result, the path written and the number of frames rendered (a GIF may store
     fewer: consecutive identical frames are merged).
     """
@@ -255,8 +421,9 @@ def record_walk(
     frames: list[npt.NDArray[np.uint8]] = []
     with FrameRenderer(machine, width, height) as renderer:
 
-        def grab(_machine: Machine, _t: float) -> None:
-            frames.append(renderer.render())
+        def grab(m: Machine, t: float) -> None:
+            caption = walk_caption(gait, t, m, period_s) if annotated else None
+            frames.append(renderer.render(caption))
 
         result = walk(
             gait, cycles, machine=machine, period_s=period_s, on_frame=grab, frame_s=speed / fps
