@@ -333,10 +333,22 @@ def _scatter_points(ax: Any, runs: Sequence[RunRecord], floor: float) -> None:
         )
 
 
+_CURVE_POINTS = 17
+"""Betas of the dense oracle curve, from ``1 - 1/n`` to 0.99."""
 _DENSE_CURVE_MAX_SEQUENCES = 120
 """Draw the oracle's optimum on a dense beta grid when a morphology has at most this many
 creeping sequences (hexapods: 120 LPs per beta); above it (octopods: 5040) only at the
 evaluated betas, from the optima stored in the runs."""
+
+
+def _runner_up(n: int, geometry: Any, beta: float, best: float) -> float:
+    """The best optimum of a sequence that is not among the best ones (NaN if none)."""
+    from creep_env.oracle import rank_sequences
+
+    for r in rank_sequences(n, beta, geometry):
+        if r.status == "optimal" and r.margin is not None and best - r.margin > 1e-9:
+            return float(r.margin)
+    return math.nan
 
 
 def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
@@ -360,7 +372,7 @@ def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
     for (n, geometry), rs in sorted(bodies.items(), key=lambda kv: kv[0][0]):
         lo = 1.0 - 1.0 / n
         if math.factorial(n - 1) <= _DENSE_CURVE_MAX_SEQUENCES:
-            grid = [float(x) for x in np.linspace(lo, 0.99, 25)]
+            grid = [float(x) for x in np.linspace(lo, 0.99, _CURVE_POINTS)]
             answers = [oracle_best(n, geometry, b) for b in grid]
             xs = [b for b, a in zip(grid, answers, strict=True) if a.margin is not None]
             ys = [a.margin for a in answers if a.margin is not None]
@@ -378,8 +390,13 @@ def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
             seqs = sorted(
                 {q for r in rs for p in r.evaluation["points"] for q in p.get("best_sequences", [])}
             )
+        if math.factorial(n - 1) <= _DENSE_CURVE_MAX_SEQUENCES:
+            second = [_runner_up(n, geometry, b, m) for b, m in zip(xs, ys, strict=True)]
+            ax.plot(xs, second, color="0.5", ls=":", lw=1.0,
+                    label=f"oracle, {n} legs: the best other sequence")  # fmt: skip
         shown = ", ".join(seqs[:4]) + (f" + {len(seqs) - 4} more" if len(seqs) > 4 else "")
-        ax.plot(xs, ys, "k-" if n == 6 else "k--", lw=1.2, marker="." if len(xs) < 25 else None,
+        dots = "." if len(xs) < _CURVE_POINTS else None
+        ax.plot(xs, ys, "k-" if n == 6 else "k--", lw=1.2, marker=dots,
                 label=f"oracle, {n} legs: {shown}")  # fmt: skip
         lows.append(min(ys))
         highs.append(max(ys))

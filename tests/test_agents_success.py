@@ -97,3 +97,29 @@ def test_quadruped_success_unchanged() -> None:
     (other,) = evaluate_points(FixedGaits("1342"), task, [0.9])
     assert other["success"] is False and other["best_sequences"] == ["1423"]
     assert "beta - 3/4" in markdown_points([crawl, other])
+
+
+def test_compare_of_hexapod_runs_judges_and_draws_against_the_oracle(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import agents.compare
+    from creep_env.cli import main
+
+    monkeypatch.setattr(agents.compare, "_CURVE_POINTS", 3)  # 360 LPs instead of 2040
+
+    cfg = tmp_path / "hex.yaml"
+    cfg.write_text(
+        "name: hex\nalgo: oracle\nenv:\n  beta: 0.9\n  n_legs: 6\neval:\n  figure: false\n",
+        encoding="utf-8",
+    )
+    run = tmp_path / "runs" / "oracle"
+    assert main(["baseline", "oracle", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0
+    ev = json.loads((run / "evaluation.json").read_text(encoding="utf-8"))
+    assert ev["success"] and ev["sequences"] == ["164253"]
+    assert ev["points"][0]["best_sequences"] == ["164253"]
+    assert "oracle's best sequence(s)" in (run / "evaluation.md").read_text(encoding="utf-8")
+    out = tmp_path / "cmp"
+    assert main(["compare", str(tmp_path / "runs"), "--out", str(out)]) == 0
+    md = (out / "compare.md").read_text(encoding="utf-8")
+    assert "one of the oracle's best sequences for the run's legs and body" in md
+    assert (out / "margin_vs_beta.png").stat().st_size > 1000
