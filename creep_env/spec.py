@@ -21,7 +21,7 @@ import math
 import numbers
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, fields, replace
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 from creep_env.gait import MAX_LEGS
 from creep_env.geometry import LegGeometry
@@ -38,7 +38,10 @@ __all__ = [
     "check_geometry",
     "check_n_legs",
     "check_snap_tol",
+    "with_arguments_table",
 ]
+
+_T = TypeVar("_T")
 
 RewardKind = Literal["longitudinal", "static"]
 REWARD_KINDS: tuple[str, ...] = ("longitudinal", "static")
@@ -309,6 +312,27 @@ def arguments_table(
     lines = ["| Parameter | Type | Default | Description |", "| --- | --- | --- | --- |"]
     lines += [f"| {' | '.join(r)} |" for r in [*rows, *extra]]
     return "\n".join(lines)
+
+
+ARGUMENTS_MARKER = "{ARGUMENTS_TABLE}"
+"""Line of an environment's docstring that ``with_arguments_table`` replaces."""
+
+
+def with_arguments_table(cls: type[_T], table: str) -> type[_T]:
+    """``cls`` with the ``ARGUMENTS_MARKER`` line of its docstring replaced by ``table``
+    (same indentation), so the table is written once, here, and still shows in
+    ``help()`` and the rendered docs."""
+    doc = cls.__doc__
+    if not doc:  # python -OO strips docstrings
+        return cls
+    lines = doc.splitlines()
+    for k, line in enumerate(lines):
+        if line.strip() == ARGUMENTS_MARKER:
+            indent = line[: len(line) - len(line.lstrip())]
+            lines[k : k + 1] = [indent + row for row in table.splitlines()]
+            cls.__doc__ = "\n".join(lines) + ("\n" if doc.endswith("\n") else "")
+            return cls
+    raise ValueError(f"{cls.__name__}'s docstring has no {ARGUMENTS_MARKER} line")
 
 
 def _default_doc(value: Any) -> str:

@@ -14,7 +14,14 @@ from numpy.typing import NDArray
 from creep_env.envs.encodings import Encoding, OrderedEncoding, make_encoding
 from creep_env.envs.fast import Evaluator, OrderedEvaluator
 from creep_env.gait import GaitFormula, gait_name, sequence_string
-from creep_env.spec import RewardKind, TaskSpec, arguments_table, check_beta, check_geometry
+from creep_env.spec import (
+    RewardKind,
+    TaskSpec,
+    arguments_table,
+    check_beta,
+    check_geometry,
+    with_arguments_table,
+)
 
 __all__ = ["ARGUMENTS_TABLE", "CreepingGaitEnv", "GaitTask", "RewardKind"]
 
@@ -473,20 +480,7 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Arguments
 
-    | Parameter | Type | Default | Description |
-    | --- | --- | --- | --- |
-    | beta | float | 0.9 | duty factor in (0, 1] |
-    | beta_range | tuple[float, float] \| None | None | draw beta from U(lo, hi) per episode |
-    | n_legs | int | 4 | number of legs, even, 4 to 8 |
-    | encoding | str | "ordered" | action encoding: "ordered" or "raw" |
-    | geometry | LegGeometry \| None | None | foot workspaces; None: LegGeometry.default(n_legs) |
-    | reward | str | "longitudinal" | margin: "longitudinal" (Def. 10), "static" (Def. 4) |
-    | margin_floor | float | -1.0 | reward floor, strides (<= 0) |
-    | stride_length | float \| None | None | stride lambda (e.g. m): reward = lambda * margin |
-    | snap_tol | float | 1e-06 | raw encoding: snap tolerance, cycles (0: off) |
-    | full_info | bool | True | also the oracle's optima (sequence_optimum; optimum off Table I) |
-    | static_info | bool | False | also margin_static with the longitudinal reward |
-    | render_mode | str \| None | None | "rgb_array" or "ansi" |
+    {ARGUMENTS_TABLE}
 
     ``beta_range`` overrides ``beta``. The ordered encoding needs ``beta >= 1 - 1/n`` (3/4
     for a quadruped); the raw encoding accepts any beta in (0, 1] (below the threshold no
@@ -571,3 +565,6 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         from creep_env.envs.render import render_gait
 
         return render_gait(gait, info, reward)
+
+
+with_arguments_table(CreepingGaitEnv, ARGUMENTS_TABLE)

@@ -15,7 +15,7 @@ from creep_env.margins import min_longitudinal_margin, min_static_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.trajectory import foot_targets
 from creep_env.physics.walk import PERIOD_S, WalkResult, walk
-from creep_env.spec import TaskSpec, arguments_table
+from creep_env.spec import TaskSpec, arguments_table, with_arguments_table
 
 __all__ = ["CreepingGaitMujocoEnv"]
 
@@ -113,22 +113,7 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Arguments
 
-    | Parameter | Type | Default | Description |
-    | --- | --- | --- | --- |
-    | beta | float | 0.9 | duty factor in (0, 1] |
-    | beta_range | tuple[float, float] \| None | None | draw beta from U(lo, hi) per episode |
-    | n_legs | int | 4 | number of legs, even, 4 to 8 |
-    | encoding | str | "ordered" | action encoding: "ordered" or "raw" |
-    | geometry | LegGeometry \| None | None | foot workspaces; None: LegGeometry.default(n_legs) |
-    | reward | str | "longitudinal" | margin: "longitudinal" (Def. 10), "static" (Def. 4) |
-    | margin_floor | float | -1.0 | reward floor, strides (<= 0) |
-    | snap_tol | float | 1e-06 | raw encoding: snap tolerance, cycles (0: off) |
-    | cycles | float | 1.0 | gait cycles walked per episode |
-    | period_s | float | 4.0 | duration of one cycle, seconds |
-    | stride_m | float | 0.4 | the machine's stride, metres |
-    | render_mode | str \| None | None | "rgb_array" (a MuJoCo frame) |
-    | width | int | 640 | frame width, pixels |
-    | height | int | 480 | frame height, pixels |
+    {ARGUMENTS_TABLE}
 
     The settings are those of CreepingGait-v0 (``creep_env.spec.TaskSpec``) without
     ``stride_length``, ``full_info`` and ``static_info``.
@@ -270,3 +255,6 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
             self._renderer.close()
             self._renderer = None
         super().close()
+
+
+with_arguments_table(CreepingGaitMujocoEnv, ARGUMENTS_TABLE)
