@@ -2,7 +2,7 @@
 #   python -m agents.walk train --config configs/walk/ppo_walk.yaml --seed 0 --beta 0.95 --out runs/walk/b95_s0
 # (in configs/walk/ because `creep train` loads every configs/*.yaml as a gait-design config)
 name: ppo_walk
-total_steps: 2_000_000
+total_steps: 5_000_000
 n_envs: 64
 eval_every: 100_000
 env:

@@ -329,9 +329,9 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     the workspace; lifting too late for the other feet is what the margin punishes.
     The optimum lifts every foot at the rear end and lands it at the front end (the
     longest stroke), ``a = (1, 1)``: a natural encoding puts it on a corner, as the
-    ordered encoding of CreepingGait-v0 does; what that constant corner policy gets
-    from the random start (it keeps the phases of the start) is measured in
-    ``results/walk/``.
+    ordered encoding of CreepingGait-v0 does; that constant corner policy keeps the
+    phases of the start and never reaches 0.95 of the optimum from 1000 random starts
+    (``results/walk/baselines.json``).
 
     ## Observation Space
 
@@ -689,18 +689,18 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         old = 0.0 if self._score is None else self._score
         lowest = self._min
         fell = False
+        down, p, lift_x, land_t = self.down, self.p, self.lift_x, self.land_t
         while True:
             t = self.t
             t_end = task.horizon
+            t_next = math.inf
             for i in range(n):
-                if not self.down[i] and self.land_t[i] < t_end:
-                    t_end = self.land_t[i]
-            t_next = t_end
-            for i in range(n):
-                if self.down[i]:
-                    r = self.p[i] - self.lift_x[i]
+                if down[i]:
+                    r = p[i] - lift_x[i]
                     if r < t_next:
                         t_next = r
+                elif land_t[i] < t_end:
+                    t_end = land_t[i]
             if t_next >= t_end - tol:  # within the touchdown's instant: after it
                 t_next = t_end
             if t_next > t:  # a piece of positive length with constant support
@@ -745,7 +745,15 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     def _straddles(self) -> bool:
         down = self.down
-        return any(down[i] for i in self.task.left) and any(down[i] for i in self.task.right)
+        for i in self.task.left:
+            if down[i]:
+                break
+        else:
+            return False
+        for i in self.task.right:  # noqa: SIM110  (a loop is faster than any() here)
+            if down[i]:
+                return True
+        return False
 
     def score_so_far(self) -> float | None:
         """The floored minimum margin of the scored window so far (None before it)."""
