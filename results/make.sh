@@ -24,3 +24,6 @@ $P results/physics/walk_table.py --out results/physics/walk_table
 $P results/physics/theorem1_probe.py --out results/physics/theorem1_probe
 $P results/physics/validity_map.py --out results/physics/validity_map
 $P results/physics/reward_rank.py --out results/physics/reward_rank
+# Walking step by step (issue 12; docs/walk.md): the optimum, baselines, free-gait
+# search, speed, PPO runs, figures
+sh results/walk/make.sh

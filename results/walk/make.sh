@@ -1,0 +1,18 @@
+#!/bin/sh
+# Regenerates results/walk/ (docs/walk.md, results/walk/README.md); run from the repository
+# root. The PPO runs go to runs/walk/ (gitignored), one at a time.
+set -e
+P=.venv/bin/python
+$P results/walk/optimum.py > results/walk/optimum.json
+$P results/walk/baselines.py > results/walk/baselines.json
+$P results/walk/search_free_gaits.py --evals 2000 --out results/walk/search_free_gaits.json
+$P benchmarks/bench_walk.py > results/walk/bench.txt
+for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1"; do
+  set -- $spec
+  tag=b${1#0.}_s$2
+  [ -f runs/walk/$tag/evaluation.json ] || \
+    $P -m agents.walk train --config configs/walk/ppo_walk.yaml --seed $2 --beta $1 --out runs/walk/$tag
+done
+$P results/walk/plot.py runs/walk/*
+$P results/walk/video.py eq78 --beta 0.95
+$P results/walk/video.py runs/walk/b95_s0
