@@ -203,10 +203,10 @@ class WalkTask:
             a0, a1 = float(a0), float(a1)
         except (TypeError, ValueError):
             raise ValueError(f"action must have 2 entries, got {action!r}") from None
-        if not (math.isfinite(a0) and math.isfinite(a1)):
+        if not (-math.inf < a0 < math.inf and -math.inf < a1 < math.inf):
             raise ValueError(f"action {[a0, a1]} is not finite")
-        a0 = min(1.0, max(-1.0, a0))
-        a1 = min(1.0, max(-1.0, a1))
+        a0 = 1.0 if a0 > 1.0 else (-1.0 if a0 < -1.0 else a0)
+        a1 = 1.0 if a1 > 1.0 else (-1.0 if a1 < -1.0 else a1)
         lo = self.lo[leg]
         x = min(self.hi[leg], max(lo, x))  # a foot just placed: its spot, up to rounding
         lift = x - (x - lo) * (0.5 * (a0 + 1.0))
@@ -578,47 +578,43 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     def _observation(self, m: float) -> ObsArray:
         task, n, t = self.task, self._n, self.t
         lo, span, swing = task.lo, task.span, task.swing
-        pos = [0.0] * n
-        sup = [0.0] * n
-        prog = [0.0] * n
-        lift = [0.0] * n
-        since = [0.0] * n
-        who = [0.0] * n
+        out = [0.0] * task.obs_dim
         queue = self.queue
-        for i in range(n):
-            if self.down[i]:
-                u = (self.p[i] - t - lo[i]) / span[i]
-                sup[i] = 1.0
-                v = (t - self.td_t[i]) / span[i]
-                since[i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
-                if i not in queue:
-                    w = (self.lift_x[i] - lo[i]) / span[i]
-                    lift[i] = 1.0 if w > 1.0 else (w if w > 0.0 else 0.0)
-            else:
-                u = (self.target[i] - lo[i]) / span[i]
-                v = (t - self.lift_t[i]) / swing
-                prog[i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
-            pos[i] = 1.0 if u > 1.0 else (u if u > 0.0 else 0.0)
-        if queue:
-            who[queue[0]] = 1.0
-        floor, top = task.margin_floor, task.margin_bound
-        low = top if self._score is None else min(top, max(floor, self._min))
-        frac = t / task.horizon
-        return np.array(
-            [
-                *pos,
-                *sup,
-                *prog,
-                *lift,
-                *since,
-                *who,
-                min(top, max(floor, m)),
-                low,
-                1.0 if frac > 1.0 else frac,
-                1.0 if t >= task.warmup else 0.0,
-            ],
-            dtype=np.float32,
+        down, p, td_t, lift_x, target, lift_t = (
+            self.down,
+            self.p,
+            self.td_t,
+            self.lift_x,
+            self.target,
+            self.lift_t,
         )
+        for i in range(n):
+            if down[i]:
+                u = (p[i] - t - lo[i]) / span[i]
+                out[n + i] = 1.0
+                v = (t - td_t[i]) / span[i]
+                out[4 * n + i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
+                if i not in queue:
+                    w = (lift_x[i] - lo[i]) / span[i]
+                    out[3 * n + i] = 1.0 if w > 1.0 else (w if w > 0.0 else 0.0)
+            else:
+                u = (target[i] - lo[i]) / span[i]
+                v = (t - lift_t[i]) / swing
+                out[2 * n + i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
+            out[i] = 1.0 if u > 1.0 else (u if u > 0.0 else 0.0)
+        if queue:
+            out[5 * n + queue[0]] = 1.0
+        floor, top = task.margin_floor, task.margin_bound
+        out[6 * n] = top if m > top else (m if m > floor else floor)
+        if self._score is not None:
+            low = self._min
+            out[6 * n + 1] = top if low > top else (low if low > floor else floor)
+        else:
+            out[6 * n + 1] = top
+        frac = t / task.horizon
+        out[6 * n + 2] = 1.0 if frac > 1.0 else frac
+        out[6 * n + 3] = 1.0 if t >= task.warmup else 0.0
+        return np.array(out, dtype=np.float32)
 
     def _info(self, final: bool, m_now: float) -> dict[str, Any]:
         info: dict[str, Any] = {
