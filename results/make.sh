@@ -24,6 +24,11 @@ $P results/physics/walk_table.py --out results/physics/walk_table
 $P results/physics/theorem1_probe.py --out results/physics/theorem1_probe
 $P results/physics/validity_map.py --out results/physics/validity_map
 $P results/physics/reward_rank.py --out results/physics/reward_rank
+G="from creep_env.paper import eq78_gait; print(eq78_gait(0.9).to_json())"
+$P -c "$G" | $C render - --out results/physics/crawl.mp4 --cycles 1 --width 480 --height 360 \
+  --fps 20 --speed 2
+$P -c "$G" | $C walk - --robot ant --cycles 1 --video results/physics/ant_crawl.mp4 \
+  --width 480 --height 360 --fps 20 --speed 4
 # Walking step by step (issue 12; docs/walk.md): the optimum, baselines, free-gait
 # search, speed, PPO runs, figures
 sh results/walk/make.sh

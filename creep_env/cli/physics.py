@@ -37,7 +37,7 @@ def _spec(args: argparse.Namespace, gait: GaitFormula) -> Any:
             raise GaitError(f"{args.geometry}: not a LegGeometry JSON ({exc})") from None
         if geometry.n_legs != gait.n_legs:
             raise GaitError(f"the geometry has {geometry.n_legs} legs, the gait {gait.n_legs}")
-    return MachineSpec(geometry, stride_m=args.stride)
+    return MachineSpec(geometry, stride_m=0.4 if args.stride is None else args.stride)
 
 
 def _positive(name: str, value: float) -> float:
@@ -115,7 +115,7 @@ def _run_walk(args: argparse.Namespace, video: str | None) -> int:
     gait = read_gait(args.file)
     spec = _spec(args, gait)
     cycles = _positive("--cycles", args.cycles)
-    period = _positive("--period", args.period)
+    period = _positive("--period", 4.0 if args.period is None else args.period)
     if video is None:
         from creep_env.physics.walk import walk
 
@@ -137,7 +137,54 @@ def _run_walk(args: argparse.Namespace, video: str | None) -> int:
 
 
 def _cmd_walk(args: argparse.Namespace) -> int:
+    if args.robot is not None:
+        return _run_robot(args)
     return _run_walk(args, args.video)
+
+
+def _run_robot(args: argparse.Namespace) -> int:
+    from creep_env.physics.robots import ROBOT_PERIOD_S, record_robot_walk, walk_robot
+
+    gait = read_gait(args.file)
+    cycles = _positive("--cycles", args.cycles)
+    period = ROBOT_PERIOD_S if args.period is None else _positive("--period", args.period)
+    stride = _positive("--stride", 0.3 if args.stride is None else args.stride)
+    if args.video is None:
+        res = walk_robot(gait, args.robot, cycles, period_s=period, stride_m=stride)
+        written = None
+    else:
+        res, written, _ = record_robot_walk(
+            gait, args.video, args.robot, cycles, period_s=period, fps=args.fps,
+            speed=args.speed, width=args.width, height=args.height,
+        )  # fmt: skip
+    if args.json:
+        out = res.to_dict()
+        out["video"] = written
+        print(json.dumps(out, indent=2))
+        return 0
+    if res.tipped:
+        state = "TIPPED: unstable"
+    elif res.stable:
+        state = "statically stable throughout (walked without tipping)"
+    else:
+        state = "NOT statically stable: the measured margin went negative, no tip"
+    print(f"{args.robot}: {res.cycles:g} cycles of {res.period_s:g} s: {state}")
+    if res.tipped:
+        print(f"  tipped at t                   {res.tip_time:.4f} cycles")
+    print(f"  distance                      {res.distance_strides:.4f} strides of {stride:g} m")
+    print(f"  max tilt                      {res.max_tilt_rad:.5f} rad")
+    print(f"  min longitudinal margin       {res.min_margin_longitudinal:+.5f} strides (measured)")
+    print(
+        f"  kinematic margin              {res.kinematic_margin_longitudinal:+.5f} strides "
+        "(the gait mapped onto the robot's feet)"
+    )
+    print(f"  max foot error                {res.max_foot_error_m:.4f} m (x, z)")
+    print(f"  max lateral error (stance)    {res.max_lateral_error_m:.4f} m (hip arcs)")
+    torques = ", ".join(f"{k} {v:.1f}" for k, v in sorted(res.peak_torque_nm.items()))
+    print(f"  peak joint torques (N m)      {torques} (limit 150)")
+    if written:
+        print(f"  video                         {written}")
+    return 0
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
@@ -147,7 +194,11 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="GAIT.json", help="gait formula JSON, or - for stdin")
     p.add_argument(
-        "--stride", type=float, default=0.4, metavar="M", help="stride length, metres (0.4)"
+        "--stride",
+        type=float,
+        default=None,
+        metavar="M",
+        help="stride length, metres (0.4; with --robot 0.3)",
     )
     p.add_argument(
         "--geometry",
@@ -197,8 +248,17 @@ def register(sub: Any) -> None:
     )
     _common(w)
     w.add_argument("--cycles", type=float, default=3.0, help="gait cycles (3)")
-    w.add_argument("--period", type=float, default=4.0, help="seconds per cycle (4)")
+    w.add_argument(
+        "--period", type=float, default=None, help="seconds per cycle (4; with --robot 8)"
+    )
     w.add_argument("--video", metavar="FILE", help="also write a video (.mp4 or .gif)")
+    w.add_argument(
+        "--robot",
+        choices=["ant"],
+        default=None,
+        help="walk with an articulated robot instead of the ideal machine: Gymnasium's Ant "
+        "(revolute joints and limits, feet by inverse kinematics; docs/physics.md)",
+    )
     _video_options(w)
     w.set_defaults(handler=_cmd_walk)
 

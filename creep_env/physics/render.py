@@ -37,6 +37,8 @@ __all__ = [
     "RenderError",
     "annotate",
     "convex_hull",
+    "draw_labels",
+    "project_points",
     "record_walk",
     "walk_caption",
     "write_video",
@@ -207,27 +209,63 @@ class FrameRenderer:
     def project(self, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """``(k, 2)`` pixel coordinates (x right, y down) of world ``points`` ``(k, 3)``
         in the last rendered view (NaN behind the camera)."""
-        cam = self._renderer.scene.camera[0]
-        pos = np.asarray(cam.pos, dtype=np.float64)
-        fwd = np.asarray(cam.forward, dtype=np.float64)
-        up = np.asarray(cam.up, dtype=np.float64)
-        right = np.cross(fwd, up)
-        rel = np.asarray(points, dtype=np.float64) - pos
-        z = rel @ fwd
-        near = float(cam.frustum_near)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = (rel @ right) * near / z
-            y = (rel @ up) * near / z
-        top, bottom = float(cam.frustum_top), float(cam.frustum_bottom)
-        w, h = self._renderer.width, self._renderer.height
-        half_w = float(cam.frustum_width) or 0.5 * (top - bottom) * w / h  # 0: the aspect
-        left = float(cam.frustum_center) - half_w
-        span_x = 2.0 * half_w
-        px = (x - left) / span_x * w
-        py = (top - y) / (top - bottom) * h
-        out = np.column_stack([px, py])
-        out[z <= 0.0] = np.nan
-        return out
+        return project_points(self._renderer, points)
+
+
+def project_points(renderer: Any, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Pixel coordinates of world ``points`` in the last view of a ``mujoco.Renderer``
+    (its scene's first OpenGL camera and frustum)."""
+    cam = renderer.scene.camera[0]
+    pos = np.asarray(cam.pos, dtype=np.float64)
+    fwd = np.asarray(cam.forward, dtype=np.float64)
+    up = np.asarray(cam.up, dtype=np.float64)
+    right = np.cross(fwd, up)
+    rel = np.asarray(points, dtype=np.float64) - pos
+    z = rel @ fwd
+    near = float(cam.frustum_near)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = (rel @ right) * near / z
+        y = (rel @ up) * near / z
+    top, bottom = float(cam.frustum_top), float(cam.frustum_bottom)
+    w, h = renderer.width, renderer.height
+    half_w = float(cam.frustum_width) or 0.5 * (top - bottom) * w / h  # 0: the aspect
+    left = float(cam.frustum_center) - half_w
+    px = (x - left) / (2.0 * half_w) * w
+    py = (top - y) / (top - bottom) * h
+    out = np.column_stack([px, py])
+    out[z <= 0.0] = np.nan
+    return out
+
+
+def draw_labels(
+    frame: npt.NDArray[np.uint8], points_px: npt.NDArray[np.float64], caption: Sequence[str]
+) -> npt.NDArray[np.uint8]:
+    """``frame`` with leg numbers beside ``points_px`` (row ``i``: leg ``i + 1``) and
+    ``caption`` in a box at the top left."""
+    from PIL import Image, ImageDraw
+
+    img = Image.fromarray(frame)
+    draw = ImageDraw.Draw(img, "RGBA")
+    _labels(draw, points_px, caption, frame.shape[1], frame.shape[0])
+    return np.asarray(img, dtype=np.uint8)
+
+
+def _labels(
+    draw: Any, points_px: npt.NDArray[np.float64], caption: Sequence[str], w: int, h: int
+) -> Any:
+    small = _font(max(10, h // 34))
+    for leg, (x, y) in enumerate(points_px, start=1):
+        if not (math.isfinite(x) and math.isfinite(y)):
+            continue
+        tx, ty = x + 6, y - 22
+        draw.rectangle((tx - 2, ty - 1, tx + 12, ty + 15), fill=(255, 255, 255, 210))
+        draw.text((tx, ty), str(leg), fill=(0, 0, 0, 255), font=small)
+    big = _font(max(11, h // 30))
+    line_h = max(13, h // 26)
+    draw.rectangle((4, 4, int(0.62 * w), 8 + line_h * len(caption)), fill=(255, 255, 255, 200))
+    for i, line in enumerate(caption):
+        draw.text((8, 6 + i * line_h), line, fill=(0, 0, 0, 255), font=big)
+    return small
 
 
 def walk_caption(gait: GaitFormula, t: float, machine: Machine, period_s: float) -> list[str]:
@@ -272,19 +310,7 @@ def annotate(
     img = Image.fromarray(frame)
     draw = ImageDraw.Draw(img, "RGBA")
     h, w = frame.shape[:2]
-    small = _font(max(10, h // 34))
-    for leg, (x, y) in enumerate(feet_px, start=1):
-        if not (math.isfinite(x) and math.isfinite(y)):
-            continue
-        tx, ty = x + 6, y - 22
-        draw.rectangle((tx - 2, ty - 1, tx + 12, ty + 15), fill=(255, 255, 255, 210))
-        draw.text((tx, ty), str(leg), fill=(0, 0, 0, 255), font=small)
-    big = _font(max(11, h // 30))
-    line_h = max(13, h // 26)
-    box_w = int(0.62 * w)
-    draw.rectangle((4, 4, box_w, 8 + line_h * len(caption)), fill=(255, 255, 255, 200))
-    for i, line in enumerate(caption):
-        draw.text((8, 6 + i * line_h), line, fill=(0, 0, 0, 255), font=big)
+    small = _labels(draw, feet_px, caption, w, h)
     _draw_inset(img, machine, small)
     return np.asarray(img, dtype=np.uint8)
 
