@@ -112,12 +112,15 @@ class OracleSource:
 
 
 def make_task(cfg: ExperimentConfig) -> Any:
-    """The environment's ``GaitTask`` for a config (built through ``gym.make``)."""
+    """The environment's ``GaitTask`` for a config (built through ``gym.make``), with
+    ``full_info`` on whatever the config says: evaluation reports each gait's
+    ``sequence_optimum`` even when training skipped the oracle's optima (a contextual
+    hexapod policy would otherwise solve 120 LPs per episode for its info)."""
     import gymnasium as gym
 
     import creep_env  # noqa: F401  (registers the ids)
 
-    env = gym.make(cfg.env.id, **cfg.env_kwargs())
+    env = gym.make(cfg.env.id, **{**cfg.env_kwargs(), "full_info": True})
     task = env.unwrapped.task  # type: ignore[attr-defined]
     env.close()
     return task

@@ -10,6 +10,7 @@ env:
   beta_range: [0.8433333333333334, 0.98]
   n_legs: 6
   encoding: ordered
+  kwargs: {full_info: false}   # no oracle LPs for the info of each episode's new beta
 ppo:
   n_envs: 64
   n_steps: 4

@@ -25,10 +25,6 @@ groups:
     grid: {env.beta: [0.85, 0.90, 0.95]}
     set: {name: random_hexapod, env.n_legs: 6, total_steps: 983_040, log.eval_every: 16384, eval.figure: false}
     seeds: [0, 1, 2]
-  # raw encoding
-  - config: configs/ppo_hexapod_raw.yaml
-    grid: {env.beta: [0.85, 0.90, 0.95]}
-    seeds: [0, 1]
   # one contextual policy over [5/6 + 0.01, 0.98]
   - config: configs/ppo_hexapod_contextual.yaml
     seeds: [0]
@@ -38,3 +34,7 @@ groups:
   - config: configs/ppo_hexapod.yaml
     set: {name: ppo_octopod, env.n_legs: 8}
     seeds: [0, 1]
+  # raw encoding
+  - config: configs/ppo_hexapod_raw.yaml
+    grid: {env.beta: [0.90]}
+    seeds: [0]
