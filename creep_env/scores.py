@@ -24,10 +24,13 @@ The constants live in ``creep_env/scores.json`` (package data) and in the table 
     python -m creep_env.scores --write          # recompute, write the JSON and the table
 
 It estimates each random mean from ``2**20`` uniform actions (``2**18`` per grid beta
-for the contextual task; 512 for the MuJoCo task, whose episodes take ~0.1 s) with a
-fixed seed, through the native vector environment where the id has one, and records
-the standard error. This module imports neither Gymnasium nor numpy until a score is
-recomputed.
+for the contextual task; 512 for the MuJoCo task, whose episodes take ~0.1 s;
+``2**14`` whole episodes of uniform actions for the walking task) with a fixed seed,
+through the native vector environment where the id has one, and records the standard
+error. The walking task ``CreepingGaitWalk-v0`` has episodes of many steps: its score
+applies to the episode's return (the sum of its rewards), and its optimum is
+``walk_optimum`` (the best steady-state margin of a periodic gait, ``docs/walk.md``).
+This module imports neither Gymnasium nor numpy until a score is recomputed.
 """
 
 from __future__ import annotations
@@ -54,6 +57,7 @@ SEED = 20261216
 N_SAMPLES = 2**20
 N_SAMPLES_GRID = 2**18
 N_SAMPLES_MUJOCO = 512
+N_SAMPLES_WALK = 2**14
 CONTEXT_GRID = tuple(round(0.76 + 0.01 * k, 2) for k in range(23))
 """Duty factors at which the contextual task's random mean is measured: 0.76 ... 0.98."""
 
@@ -182,6 +186,14 @@ def _optimum_return(env_id: str, beta: float, contextual: bool) -> tuple[float, 
     import gymnasium as gym
 
     env = gym.make(env_id)
+    if "Walk" in env_id:  # multi-step: the best steady-state margin of a periodic gait
+        from creep_env.envs.walk import walk_optimum
+
+        best = walk_optimum(beta, getattr(env.unwrapped, "task").geometry)  # noqa: B009
+        env.close()
+        if best is None:
+            raise RuntimeError(f"{env_id}: walk_optimum knows no optimum at beta = {beta}")
+        return best[0], "walk_optimum (Eq. 38 crawl, longest strokes)"
     try:
         env.reset(seed=0, options={"beta": beta} if contextual else None)
         _, reward, *_ = env.step(_optimum_action(env, beta))
@@ -207,7 +219,21 @@ def _random_mean(
     rng = np.random.default_rng(seed)
     options = None if beta is None else {"beta": beta}
     rewards: list[Any] = []
-    if vector:
+    if "Walk" in env_id:  # multi-step episodes: the return is the episode's sum
+        env = gym.make(env_id)
+        box0: Any = env.action_space
+        env.reset(seed=seed)
+        for _ in range(n):
+            total, done = 0.0, False
+            while not done:
+                act = rng.uniform(box0.low, box0.high).astype(np.float32)
+                _, r, term, trunc, _ = env.step(act)
+                total += float(r)
+                done = bool(term or trunc)
+            rewards.append(np.array([total]))
+            env.reset()
+        env.close()
+    elif vector:
         batch = 1024
         venv = gym.make_vec(env_id, num_envs=batch, vectorization_mode="vector_entry_point")
         venv.reset(seed=seed, options=options)
@@ -240,6 +266,7 @@ def compute_refs(
     n_samples: int = N_SAMPLES,
     n_samples_grid: int = N_SAMPLES_GRID,
     n_samples_mujoco: int = N_SAMPLES_MUJOCO,
+    n_samples_walk: int = N_SAMPLES_WALK,
     seed: int = SEED,
     progress: bool = False,
 ) -> dict[str, ScoreRef]:
@@ -259,6 +286,8 @@ def compute_refs(
         n = n_samples_grid if contextual else n_samples
         if "Mujoco" in env_id:
             n = n_samples_mujoco
+        if "Walk" in env_id:
+            n = n_samples_walk
         betas = CONTEXT_GRID if contextual else (float(kwargs.get("beta", 0.9)),)
         opt, rnd, err, forms = [], [], [], set()
         for b in betas:

@@ -10,8 +10,10 @@ hyperparameter is a field of ``Args`` (``--help`` lists them); all seeding happe
 ``seed_everything``. The episodes of these tasks last one step, so the vector env is
 built with ``autoreset_mode=SAME_STEP``: with Gymnasium's default NEXT_STEP every
 other step would be a reset that PPO would learn from as a zero-reward transition.
-Every step then is a finished episode whose return is its reward, scored with
-``creep_env.score`` at the episode's beta (the observation). At the end the
+Every finished episode's return (one reward, or the sum of the walking task's) is
+scored with ``creep_env.score`` at the episode's beta (its first observation; used by
+the contextual id only). The discount defaults to 0 (one-step episodes); pass
+``--gamma 0.99 --gae-lambda 0.95`` for ``CreepingGaitWalk-v0``. At the end the
 deterministic policy (the Gaussian's mean, clipped) is evaluated and one JSON line is
 printed: ``{"env_id", "seed", "env_steps", "wall_time", "train_score", "eval_score",
 "eval_return"}``.
@@ -163,35 +165,41 @@ class Agent(nn.Module):
         return action, logp, entropy, self.critic(x)
 
 
-def episode_scores(env_id: str, returns: np.ndarray, betas: np.ndarray) -> list[float]:
-    """Normalised scores (``creep_env.score``) of finished episodes; [] for other ids."""
+def episode_scores(env_id: str, returns: Sequence[float], betas: Sequence[float]) -> list[float]:
+    """Normalised scores (``creep_env.score``) of finished episodes, each at the beta its
+    episode started with (used only by the contextual id); [] for ids without scores."""
     import creep_env
+    from creep_env.scores import score_refs
 
-    try:
-        pairs = zip(returns, betas, strict=True)
-        return [creep_env.score(env_id, float(r), beta=float(b)) for r, b in pairs]
-    except ValueError:
+    ref = score_refs().get(env_id.split(":", 1)[-1])
+    if ref is None:
         return []
+    return [
+        creep_env.score(env_id, r, beta=b if ref.contextual else None)
+        for r, b in zip(returns, betas, strict=True)
+    ]
 
 
 def evaluate(agent: Agent, args: Args) -> tuple[float, float]:
-    """Mean return and mean score of the deterministic policy (mean action, clipped)."""
+    """Mean return and mean score of the deterministic policy (mean action, clipped)
+    over ``eval_episodes`` whole episodes."""
     env = gym.make(args.env_id)
     low, high = env.action_space.low, env.action_space.high  # type: ignore[attr-defined]
     obs, _ = env.reset(seed=args.seed + 10_000)
     returns, betas = [], []
     for _ in range(args.eval_episodes):
-        with torch.no_grad():
-            mean = agent.actor_mean(torch.as_tensor(obs[None], dtype=torch.float32))
-        action = np.clip(mean.numpy()[0], low, high)
         betas.append(float(obs[0]))
-        obs2, reward, terminated, truncated, _ = env.step(action)
-        returns.append(float(reward))
-        obs = obs2
-        if terminated or truncated:
-            obs, _ = env.reset()
+        total, done = 0.0, False
+        while not done:
+            with torch.no_grad():
+                mean = agent.actor_mean(torch.as_tensor(obs[None], dtype=torch.float32))
+            obs, reward, terminated, truncated, _ = env.step(np.clip(mean.numpy()[0], low, high))
+            total += float(reward)
+            done = bool(terminated or truncated)
+        returns.append(total)
+        obs, _ = env.reset()
     env.close()
-    scores = episode_scores(args.env_id, np.array(returns), np.array(betas))
+    scores = episode_scores(args.env_id, returns, betas)
     return float(np.mean(returns)), float(np.mean(scores)) if scores else float("nan")
 
 
@@ -229,6 +237,8 @@ def train(args: Args) -> dict[str, Any]:
     next_obs = torch.as_tensor(next_obs_np, dtype=torch.float32, device=device)
     next_done = torch.zeros(args.num_envs, device=device)
     recent_scores: list[float] = []
+    ep_return = np.zeros(args.num_envs)
+    ep_beta = next_obs_np[:, 0].astype(np.float64)  # the context an episode started with
 
     for iteration in range(1, num_iterations + 1):
         if args.anneal_lr:
@@ -243,17 +253,21 @@ def train(args: Args) -> dict[str, Any]:
                 values[step] = value.flatten()
             actions[step] = action
             logprobs[step] = logprob
-            betas = next_obs[:, 0].cpu().numpy().astype(np.float64)
             next_obs_np, reward, terminations, truncations, _ = envs.step(action.cpu().numpy())
             next_done_np = np.logical_or(terminations, truncations)
             rewards[step] = torch.as_tensor(reward, dtype=torch.float32, device=device)
             next_obs = torch.as_tensor(next_obs_np, dtype=torch.float32, device=device)
             next_done = torch.as_tensor(next_done_np, dtype=torch.float32, device=device)
-            # one-step episodes: every finished episode's return is its reward
-            done_idx = np.flatnonzero(next_done_np)
+            ep_return += reward
+            done_idx = np.flatnonzero(next_done_np)  # SAME_STEP: next_obs starts a new one
             recent_scores = (
-                recent_scores + episode_scores(args.env_id, reward[done_idx], betas[done_idx])
+                recent_scores
+                + episode_scores(
+                    args.env_id, ep_return[done_idx].tolist(), ep_beta[done_idx].tolist()
+                )
             )[-4 * args.num_envs * args.num_steps :]
+            ep_return[done_idx] = 0.0
+            ep_beta[done_idx] = next_obs_np[done_idx, 0]
 
         with torch.no_grad():  # GAE (CleanRL's loop; with done every step it is r - V)
             next_value = agent.get_value(next_obs).reshape(1, -1)

@@ -12,7 +12,14 @@ import numpy as np
 import pytest
 
 import creep_env
-from creep_env.envs import CONTEXT_ENV_ID, ENV_ID, HEXAPOD_ENV_ID, MUJOCO_ENV_ID, SCORED_IDS
+from creep_env.envs import (
+    CONTEXT_ENV_ID,
+    ENV_ID,
+    HEXAPOD_ENV_ID,
+    MUJOCO_ENV_ID,
+    SCORED_IDS,
+    WALK_ENV_ID,
+)
 from creep_env.scores import (
     CONTEXT_GRID,
     SCORES_JSON,
@@ -23,7 +30,8 @@ from creep_env.scores import (
     score_refs,
 )
 
-FAST_IDS = [i for i in SCORED_IDS if i != MUJOCO_ENV_ID]
+FAST_IDS = [i for i in SCORED_IDS if i not in (MUJOCO_ENV_ID, WALK_ENV_ID)]
+"""The one-step gait-design ids without physics."""
 
 
 def test_every_scored_id_has_constants() -> None:
@@ -128,3 +136,29 @@ def test_mujoco_optimum_is_the_oracle_gait_walked() -> None:
     _, reward, *_ = env.step(_optimum_action(env, 0.9))
     assert float(reward) == pytest.approx(ref.optimum[0], abs=1e-9)
     assert score(MUJOCO_ENV_ID, float(reward)) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_walk_scores_episode_returns() -> None:
+    """Walk-v0: score 1 is ``walk_optimum`` (also the env's info["optimum"]); random
+    episodes (uniform actions until the episode ends) score about 0."""
+    from creep_env.envs.walk import walk_optimum
+    from creep_env.geometry import LegGeometry
+
+    ref = score_refs()[WALK_ENV_ID]
+    best = walk_optimum(0.9, LegGeometry.default(4))
+    assert best is not None and ref.optimum == (pytest.approx(best[0], abs=1e-12),)
+    env = gym.make(f"creep_env:{WALK_ENV_ID}")
+    env.reset(seed=11)
+    env.action_space.seed(11)
+    scores = []
+    for _ in range(300):
+        total, done, info = 0.0, False, {}
+        while not done:
+            _, r, term, trunc, info = env.step(env.action_space.sample())
+            total += float(r)
+            done = term or trunc
+        assert info["optimum"] == pytest.approx(ref.optimum[0])
+        scores.append(score(WALK_ENV_ID, total))
+        env.reset()
+    assert abs(np.mean(scores)) < 0.02
+    assert score(WALK_ENV_ID, ref.optimum[0]) == pytest.approx(1.0)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from creep_env.envs import ENV_IDS, MUJOCO_ENV_ID
+from creep_env.envs import MUJOCO_ENV_ID, SCORED_IDS, WALK_ENV_ID
 
 ROOT = Path(__file__).resolve().parents[1]
 ZOO = ROOT / "configs" / "zoo"
@@ -34,20 +34,21 @@ def _ready(env_id: str) -> bool:
     return env_id != MUJOCO_ENV_ID or importlib.util.find_spec("mujoco") is not None
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("env_id", SCORED_IDS)
 def test_cleanrl_example_runs_unchanged_on_every_id(env_id: str) -> None:
     if not _ready(env_id):
         pytest.skip("mujoco not installed")
     pytest.importorskip("torch")
     mod = _load_example()
+    steps = 64 if env_id == WALK_ENV_ID else 16  # walking episodes last several steps
     out = mod.main(
         [
-            "--env-id", f"creep_env:{env_id}", "--total-timesteps", "16", "--num-envs", "2",
+            "--env-id", f"creep_env:{env_id}", "--total-timesteps", str(steps), "--num-envs", "2",
             "--num-steps", "4", "--update-epochs", "1", "--num-minibatches", "2",
             "--eval-episodes", "4", "--seed", "3",
         ]
     )  # fmt: skip
-    assert out["env_steps"] == 16
+    assert out["env_steps"] == steps
     assert np.isfinite(out["eval_score"]) and np.isfinite(out["eval_return"])
     assert out["train_score"] is not None and np.isfinite(out["train_score"])
 
@@ -63,15 +64,15 @@ def test_cleanrl_example_is_seeded() -> None:
 def test_zoo_files_cover_every_id() -> None:
     for algo in ("ppo", "sac", "td3"):
         data = yaml.safe_load((ZOO / f"{algo}.yml").read_text())
-        assert set(data) == set(ENV_IDS), algo
-        for hp in data.values():
+        assert set(data) == set(SCORED_IDS), algo
+        for env_id, hp in data.items():
             assert isinstance(hp["n_timesteps"], float)
-            assert hp["gamma"] == 0.0
+            assert hp["gamma"] == (0.99 if env_id == WALK_ENV_ID else 0.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
-@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("env_id", SCORED_IDS)
 def test_rl_zoo3_train_entry_point(
     algo: str, env_id: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -90,7 +91,7 @@ def test_rl_zoo3_train_entry_point(
     assert (run / f"{name}.zip").is_file()
     # rl_zoo3 writes the hyperparameters it used as a (python-tagged) list of pairs
     saved = yaml.load((run / name / "config.yml").read_text(), Loader=yaml.UnsafeLoader)
-    assert dict(saved)["gamma"] == 0.0
+    assert dict(saved)["gamma"] == (0.99 if env_id == WALK_ENV_ID else 0.0)
 
 
 def test_record_video_with_the_video_extra(tmp_path: Path) -> None:

@@ -12,7 +12,14 @@ import sys
 import gymnasium as gym
 import pytest
 
-from creep_env.envs import CONTEXT_ENV_ID, ENV_IDS, MUJOCO_ENV_ID, TASK_KWARGS
+from creep_env.envs import (
+    CONTEXT_ENV_ID,
+    ENV_IDS,
+    MUJOCO_ENV_ID,
+    SCORED_IDS,
+    TASK_KWARGS,
+    WALK_ENV_ID,
+)
 
 FRESH = r"""
 import json, sys, warnings
@@ -26,7 +33,7 @@ check_env(env.unwrapped)
 obs, info = env.reset(seed=0)
 obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 print(json.dumps({"obs": obs.shape, "act": env.action_space.shape, "term": terminated,
-                  "trunc": truncated, "beta": info["beta"],
+                  "trunc": truncated, "beta": info.get("beta"),
                   "wrappers": str(env).count("<")}))
 """
 
@@ -35,7 +42,7 @@ def _ready(env_id: str) -> bool:
     return env_id != MUJOCO_ENV_ID or importlib.util.find_spec("mujoco") is not None
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("env_id", SCORED_IDS)
 def test_fresh_interpreter_module_prefix_make_and_check_env(env_id: str) -> None:
     if not _ready(env_id):
         pytest.skip("mujoco not installed")
@@ -49,8 +56,12 @@ def test_fresh_interpreter_module_prefix_make_and_check_env(env_id: str) -> None
     )
     assert out.returncode == 0, out.stderr[-2000:]
     res = json.loads(out.stdout.strip().splitlines()[-1])
+    assert res["trunc"] is False
+    if env_id == WALK_ENV_ID:  # many steps per episode, a 28-dimensional state
+        assert res["obs"] == [28]
+        return
     assert res["obs"] == [1]
-    assert res["term"] is True and res["trunc"] is False
+    assert res["term"] is True
     if env_id == CONTEXT_ENV_ID:
         assert 0.76 <= res["beta"] <= 0.98
     else:
@@ -91,5 +102,5 @@ def test_docs_list_every_id() -> None:
     from pathlib import Path
 
     text = (Path(__file__).resolve().parents[1] / "docs" / "benchmark.md").read_text()
-    for env_id in ENV_IDS:
+    for env_id in SCORED_IDS:
         assert f"`{env_id}`" in text

@@ -1,7 +1,8 @@
 # rl_zoo3 hyperparameters for the creep_env tasks (sac); docs/benchmark.md ("rl_zoo3").
 #   python -m rl_zoo3.train --algo sac --env creep_env/CreepingGait-v0 \
 #       --gym-packages creep_env --conf-file configs/zoo/sac.yml --seed 0
-# One-step episodes (a contextual bandit): gamma 0, the return is the reward.
+# One-step episodes (a contextual bandit): gamma 0, the return is the reward (the
+# walking task, many steps per episode, has gamma 0.99).
 # Budgets are small and stated per id; the MuJoCo task walks a machine per episode
 # (~0.1 s), so its budget is smaller still. n_timesteps needs the !!float tag (plain
 # YAML reads 2e5 as a string).
@@ -71,6 +72,19 @@ creep_env/CreepingGaitMujoco-v0:
   learning_starts: 200
   gamma: 0.0
   tau: 0.02
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[64, 64])"
+# Walking step by step: many steps per episode, so a discount.
+creep_env/CreepingGaitWalk-v0:
+  n_timesteps: !!float 5e4
+  policy: MlpPolicy
+  learning_rate: !!float 1e-3
+  buffer_size: 100000
+  batch_size: 256
+  learning_starts: 1000
+  gamma: 0.99
   train_freq: 1
   gradient_steps: 1
   ent_coef: auto

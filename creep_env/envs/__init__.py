@@ -65,8 +65,8 @@ _ENTRY: dict[str, tuple[str, str | None]] = {
 ENV_IDS = tuple(_ENTRY)
 """Every id this package registers."""
 
-SCORED_IDS = ENV_IDS
-"""The ids with normalised-score constants (``creep_env.score``)."""
+SCORED_IDS = (*ENV_IDS, WALK_ENV_ID)
+"""The ids with normalised-score constants (``creep_env.score``): every registered id."""
 
 
 def register_envs() -> None:
