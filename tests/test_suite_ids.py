@@ -104,3 +104,15 @@ def test_docs_list_every_id() -> None:
     text = (Path(__file__).resolve().parents[1] / "docs" / "benchmark.md").read_text()
     for env_id in SCORED_IDS:
         assert f"`{env_id}`" in text
+
+
+def test_benchmark_doc_python_blocks_run() -> None:
+    """Every Python block of docs/benchmark.md runs as written."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "benchmark.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert len(blocks) >= 2
+    for block in blocks:
+        exec(compile(block, "docs/benchmark.md", "exec"), {})

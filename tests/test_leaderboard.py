@@ -1,0 +1,78 @@
+"""agents.leaderboard: rliable's statistics, matching runs to ids, the outputs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from agents.leaderboard import bootstrap_ci, iqm, main, task_of
+from creep_env.envs import CONTEXT_ENV_ID, ENV_ID, HEXAPOD_ENV_ID, RAW_ENV_ID
+from creep_env.scores import score_refs
+
+
+def test_iqm_is_the_mean_of_the_middle_half() -> None:
+    assert iqm([0, 1, 2, 3, 100]) == pytest.approx(2.0)  # trims one of five at each end
+    assert iqm([1, 2, 3, 4, 5, 6, 7, 8]) == pytest.approx(4.5)
+    assert iqm([0.3]) == pytest.approx(0.3)
+
+
+def test_bootstrap_interval_covers_and_is_stratified() -> None:
+    rng = np.random.default_rng(0)
+    x = rng.normal(0.5, 0.1, size=50)
+    lo, hi = bootstrap_ci([x])
+    assert lo < iqm(x) < hi and hi - lo < 0.1
+    assert bootstrap_ci([[1.0] * 5, [0.0] * 5]) == (pytest.approx(0.5), pytest.approx(0.5))
+    assert bootstrap_ci([[0.2, 0.4]]) == bootstrap_ci([[0.2, 0.4]])  # fixed seed
+
+
+@pytest.mark.parametrize(
+    ("env", "expected"),
+    [
+        ({"beta": 0.9, "encoding": "ordered", "n_legs": 4}, ENV_ID),
+        ({"beta": 0.9, "encoding": "raw", "n_legs": 4}, RAW_ENV_ID),
+        (
+            {"beta": None, "beta_range": [0.76, 0.98], "encoding": "ordered", "n_legs": 4},
+            CONTEXT_ENV_ID,
+        ),
+        ({"beta": 0.9, "encoding": "ordered", "n_legs": 6}, HEXAPOD_ENV_ID),
+        ({"beta": 0.85, "encoding": "ordered", "n_legs": 4}, None),
+        ({"beta": 0.9, "encoding": "ordered", "n_legs": 4, "kwargs": {"margin_floor": -2}}, None),
+    ],
+)
+def test_task_of(env: dict[str, Any], expected: str | None) -> None:
+    assert task_of({"env": env}) == expected
+
+
+def _fake_run(root: Path, name: str, algo: str, seed: int, reward: float, ok: bool) -> None:
+    run = root / name / "default" / f"seed_{seed}"
+    run.mkdir(parents=True)
+    data = {
+        "algo": algo, "seed": seed, "success": ok, "ratio_min": reward / 0.15,
+        "env_steps": 1000, "wall_time": 2.0, "steps_to_success": 500 if ok else None,
+        "wall_to_success": 1.0 if ok else None, "sequences": ["1423"],
+        "config": {"env": {"beta": 0.9, "encoding": "ordered", "n_legs": 4}},
+        "points": [{"beta": 0.9, "reward": reward}],
+    }  # fmt: skip
+    (run / "evaluation.json").write_text(json.dumps(data))
+
+
+def test_end_to_end_tables(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for seed, r in enumerate([0.15, 0.15, 0.149, 0.10, 0.15]):
+        _fake_run(tmp_path / "runs", "g.ppo", "ppo", seed, r, r > 0.149)
+    rnd = score_refs()[ENV_ID].random[0]
+    for seed in range(3):
+        _fake_run(tmp_path / "runs", "g.random", "random", seed, rnd, False)
+    assert main([str(tmp_path / "runs"), "--out", str(tmp_path / "out")]) == 0
+    summary = json.loads((tmp_path / "out" / "leaderboard.json").read_text())
+    cell = next(c for c in summary["cells"] if c["algo"] == "ppo")
+    assert cell["n_seeds"] == 5 and cell["n_success"] == 3 and cell["iqm"] < 1.0
+    assert cell["steps_to_99_median"] == 500
+    rcell = next(c for c in summary["cells"] if c["algo"] == "random")
+    assert rcell["iqm"] == pytest.approx(0.0, abs=1e-12)
+    assert (tmp_path / "out" / "leaderboard.png").stat().st_size > 1000
+    assert "| `creep_env/CreepingGait-v0` | ppo | 5 |" in capsys.readouterr().out
+    assert main([str(tmp_path / "nope"), "--out", str(tmp_path / "o")]) == 2
