@@ -1,4 +1,5 @@
-"""Speed of the exact margin evaluators against the goals of issue 2 (a script, not a test).
+"""Speed of the exact margin evaluators against the goals of issues 2 and 9 (a script, not
+a test).
 
 Run: ``.venv/bin/python benchmarks/bench_core.py [--size B] [--repeat R]``.
 
@@ -26,12 +27,12 @@ import numpy as np  # noqa: E402
 
 from creep_env.batch import (  # noqa: E402
     FloatArray,
-    _broadcast,
-    _min_longitudinal,
+    as_gait_arrays,
     batch_min_longitudinal_margin,
     batch_min_static_margin,
 )
-from creep_env.gait import EVENT_TOL, GaitFormula  # noqa: E402
+from creep_env.engine import min_longitudinal_rows  # noqa: E402
+from creep_env.gait import GaitFormula  # noqa: E402
 from creep_env.margins import min_longitudinal_margin, min_static_margin  # noqa: E402
 
 SINGLE_GOAL_US = 20.0
@@ -91,6 +92,28 @@ def eq38_batch(size: int, seed: int = 1) -> tuple[FloatArray, ...]:
     delta = np.full((size, 4), 0.25) * np.array([1.0, -1.0, 1.0, -1.0])
     phi = np.stack([np.zeros(size), np.full(size, 0.5), beta, beta - 0.5], axis=1)
     return beta, gamma, delta, phi
+
+
+def first_call_seconds() -> tuple[float, float]:
+    """Seconds of the engine's first call in a fresh interpreter: ``(compile into an
+    empty cache, load from that cache)``."""
+    import subprocess
+    import tempfile
+
+    code = (
+        "import time, numpy as np; from creep_env.engine import min_longitudinal_rows as f\n"
+        "a = np.full((1, 4), 0.9); t = time.perf_counter(); f(a, a, a, a); f(a, a, a, a, "
+        "reference=True)\nprint(time.perf_counter() - t)"
+    )
+    out: list[float] = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        for _ in range(2):
+            res = subprocess.run(
+                [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+            )
+            out.append(float(res.stdout))
+    return out[0], out[1]
 
 
 def main() -> None:
@@ -159,19 +182,21 @@ def main() -> None:
         )
     fast_cpu, _ = best(lambda: batch_min_longitudinal_margin(*quad, validate=False), args.repeat)
     small = size // 10
-    b, g, d, p = (a[:small] for a in quad)
-    arrays = _broadcast(b, g, d, p, True)
-    gen_cpu, _ = best(lambda: _min_longitudinal(*arrays, EVENT_TOL, fast=False), args.repeat)
-    gen_mps = small / gen_cpu / 1e6
-    rows.append(("  general path only (old algorithm)", f"{gen_mps:6.2f} M/s", "-", "-"))
+    arrays = as_gait_arrays(*(a[:small] for a in quad))
+    ref_cpu, _ = best(lambda: min_longitudinal_rows(*arrays, reference=True), args.repeat)
+    ref_mps = small / ref_cpu / 1e6
+    rows.append(("  phase route only (the reference's algorithm)", f"{ref_mps:6.2f} M/s", "-", "-"))
     rows.append(
-        ("  fast / general, same run", f"{gen_cpu / small / (fast_cpu / size):6.1f} x", "-", "-")
+        (
+            "  engine / phase route, same run",
+            f"{ref_cpu / small / (fast_cpu / size):6.1f} x",
+            "-",
+            "-",
+        )
     )
     sing = eq38_batch(small)
     cpu, _ = best(lambda: batch_min_longitudinal_margin(*sing), args.repeat)
-    rows.append(
-        ("batch, singular Eq. 38 (clustered path)", f"{small / cpu / 1e6:6.2f} M/s", "-", "-")
-    )
+    rows.append(("batch, singular Eq. 38 (phase route)", f"{small / cpu / 1e6:6.2f} M/s", "-", "-"))
     sq = tuple(a[: small // 2] for a in quad)
     cpu, _ = best(lambda: batch_min_static_margin(*sq), args.repeat)
     rows.append(("batch static, random quadrupeds", f"{len(sq[0]) / cpu / 1e6:6.2f} M/s", "-", "-"))
@@ -184,6 +209,11 @@ def main() -> None:
     )
     cpu, _ = best(lambda: batch_min_longitudinal_margin(*hexa), args.repeat)
     rows.append(("batch, random hexapods", f"{small / cpu / 1e6:6.2f} M/s", "-", "-"))
+
+    compile_s, load_s = first_call_seconds()
+    rows.append(
+        ("engine first call: compile / cached", f"{compile_s:.1f} s / {load_s:.2f} s", "-", "-")
+    )
 
     w = [max(len(r[k]) for r in rows) for k in range(4)]
     head = ("measurement", "result", "goal", "verdict")

@@ -1,14 +1,15 @@
-"""Batched margins == the single-gait path, on both of the batch's internal paths."""
+"""Batched margins == the single-gait path, on both routes of the compiled engine."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from creep_env import batch
+from creep_env import engine
 from creep_env.batch import (
     as_gait_arrays,
     batch_min_longitudinal_margin,
@@ -78,8 +79,9 @@ def eq38_batch(rng: np.random.Generator, size: int) -> Batch:
 def both_paths(b: Array, g: Array, d: Array, p: Array, tol: float = EVENT_TOL) -> None:
     want = single(b, g, d, p, tol)
     assert_same(batch_min_longitudinal_margin(b, g, d, p, tol=tol), want)
-    bb, gg, dd, pp = batch._broadcast(b, g, d, p, True)
-    assert_same(batch._min_longitudinal(bb, gg, dd, pp, tol, fast=False), want)
+    bb, gg, dd, pp = as_gait_arrays(b, g, d, p)
+    ref = engine.min_longitudinal_rows(bb, gg, dd, pp, tol, reference=True)
+    assert np.array_equal(ref, want)  # the phase route is the reference, bit for bit
 
 
 # ------------------------------------------------------------ agreement
@@ -94,19 +96,14 @@ def test_random_gaits_match_single_path(n: int, regular: bool) -> None:
     assert np.isfinite(m).mean() > 0.02  # the comparison is not only of -inf
 
 
-def test_fast_path_takes_ordinary_rows_and_leaves_singular_ones() -> None:
+def test_instant_route_takes_ordinary_rows_and_leaves_singular_ones() -> None:
     rng = np.random.default_rng(7)
-    b, g, d, p = random_batch(rng, 2000, 4, False)
-    cb, cg, cd, cp = (np.ascontiguousarray(a.T) for a in (b, g, d, p))
-    _, ok, tight = batch._fast_chunk(cb, cg, cd, cp, EVENT_TOL)
-    assert ok.mean() > 0.99 and not (ok & tight).any()
-    s = eq38_batch(rng, 500)
-    full = (np.broadcast_to(a.reshape(500, -1), (500, 4)) for a in s)
-    cb, cg, cd, cp = (np.ascontiguousarray(a.T) for a in full)
-    _, ok, tight = batch._fast_chunk(cb, cg, cd, cp, EVENT_TOL)
-    assert not ok.any() and tight.all()  # Eq. 38: coincident events, taken by _clustered
-    _, ok, tight = batch._fast_chunk(cb, cg, cd, cp, 0.0)
-    assert not ok.any() and not tight.any()  # tol = 0: the single path skips no phase
+    b = np.full((2000, 4), 0.9)
+    _, g, d, p = random_batch(rng, 2000, 4, False)
+    assert engine.instant_rows(*as_gait_arrays(b, g, d, p)).mean() > 0.99
+    arrays = as_gait_arrays(*eq38_batch(rng, 500))
+    assert not engine.instant_rows(*arrays).any()  # Eq. 38: coincident events
+    assert not engine.instant_rows(*arrays, 0.0).any()
 
 
 def test_eq38_family_batch() -> None:
@@ -130,10 +127,7 @@ def test_singular_rows_match_single_path(n: int) -> None:
         lift = (p[rows, i[rows]] + b[rows, i[rows]]) % 1.0
         p[rows, j[rows]] = lift
     p[p >= 1.0] = 0.0
-    arrays = batch._broadcast(b, g, d, p, True)
-    cols = [np.ascontiguousarray(a[:1200].T) for a in arrays]
-    _, _, tight = batch._fast_chunk(cols[0], cols[1], cols[2], cols[3], EVENT_TOL)
-    assert tight.mean() > 0.5
+    assert (~engine.instant_rows(*as_gait_arrays(b, g, d, p))).mean() > 0.5
     both_paths(b, g, d, p)
     both_paths(b, g, d, p, 1e-6)
 
@@ -181,7 +175,8 @@ def test_tiny_duty_factors(tiny: float) -> None:
 
 def test_degenerate_sign_patterns_raise_no_warnings() -> None:
     """All feet on one side (equal delta: 0/0 weights), all on the axis, huge gamma:
-    the fast path discards such rows without floating-point warnings (errors here)."""
+    the engine sends such rows to the phase route without floating-point warnings
+    (errors here)."""
     rng = np.random.default_rng(13)
     b, g, d, p = random_batch(rng, 600, 4, False)
     d[:150] = 0.25
@@ -199,14 +194,16 @@ def test_beta_scalar_broadcasts() -> None:
     assert_same(batch_min_longitudinal_margin(0.9, g, d, p), single(np.full(200, 0.9), g, d, p))
 
 
-@pytest.mark.parametrize("size", [0, 1, batch._FAST_MIN - 1, batch._FAST_MIN, batch._CHUNK + 1])
+@pytest.mark.parametrize(
+    "size", [0, 1, engine.CHUNK - 1, engine.CHUNK, engine.CHUNK + 1, 3 * engine.CHUNK + 5]
+)
 def test_chunk_boundaries(size: int) -> None:
     rng = np.random.default_rng(size)
     b, g, d, p = random_batch(rng, max(size, 1), 4, False)
     b, g, d, p = (a[:size] for a in (b, g, d, p))
     m = batch_min_longitudinal_margin(b, g, d, p)
     assert m.shape == (size,)
-    if size <= batch._CHUNK + 1 and size:
+    if size:
         idx = rng.choice(size, min(size, 300), replace=False)
         assert_same(m[idx], single(b[idx], g[idx], d[idx], p[idx]))
 
@@ -358,3 +355,29 @@ def test_random_gaits_match_single_path_big(n: int) -> None:
     rng = np.random.default_rng(1000 + n)
     for regular in (True, False):
         both_paths(*random_batch(rng, 20000 if n == 4 else 5000, n, regular))
+
+
+@pytest.mark.slow
+def test_engine_compiles_into_a_fresh_cache_and_loads_it(tmp_path: Path) -> None:
+    """A fresh or read-only clone: with ``NUMBA_CACHE_DIR`` pointing at an empty folder
+    the first process compiles and writes the cache there, the next one loads it (the
+    same margins)."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy as np; from creep_env.engine import min_longitudinal_rows as f\n"
+        "a = np.full((2, 4), 0.9); d = np.tile([0.25, -0.25, 0.25, -0.25], (2, 1))\n"
+        "p = np.tile([0.0, 0.5, 0.9, 0.4], (2, 1))\n"
+        "print(repr(f(a, a, d, p).tolist()), repr(f(a, a, d, p, reference=True).tolist()))"
+    )
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    outs = []
+    for _ in range(2):
+        res = subprocess.run(
+            [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+        )
+        outs.append(res.stdout)
+    assert outs[0] == outs[1]
+    assert list(tmp_path.rglob("*.nbi")) and list(tmp_path.rglob("*.nbc"))
