@@ -29,9 +29,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from agents.config import ExperimentConfig, config_to_dict
+from agents.config import ExperimentConfig, check_runnable, config_to_dict
 from agents.evaluate import ActionSource, OracleSource, curve_point, final_evaluation, make_task
-from agents.runs import ProgressLog, RunError, atomic_write_json, is_finished, write_header
+from agents.runs import (
+    ProgressLog,
+    RunError,
+    atomic_write_json,
+    check_owner,
+    is_finished,
+    lock_run,
+    write_header,
+)
 
 __all__ = ["run_baseline"]
 
@@ -178,14 +186,28 @@ def run_baseline(
 ) -> dict[str, Any]:
     """Run the baseline ``cfg.algo`` into ``run_dir``; returns the final evaluation.
 
-    A half-done baseline folder (no evaluation.json) is started over: the searches take
-    seconds and keep no checkpoints.
+    A half-done baseline folder of the same config (no evaluation.json) is started
+    over: the searches take seconds and keep no checkpoints. A folder of another
+    algorithm or config is never touched (``RunError``); the config and the environment
+    are checked before the folder is created, and the folder is locked while the
+    search runs.
     """
     if cfg.algo == "ppo":
         raise RunError("config algo is 'ppo'; use `creep train`")
+    check_runnable(cfg)
     run = Path(run_dir)
     if is_finished(run):
         raise RunError(f"{run} already holds a finished run; choose another --out")
+    with lock_run(run):
+        if is_finished(run):
+            raise RunError(f"{run} already holds a finished run; choose another --out")
+        check_owner(run, config_to_dict(cfg), restart=True)
+        return _run_baseline_locked(cfg, run, argv, quiet)
+
+
+def _run_baseline_locked(
+    cfg: ExperimentConfig, run: Path, argv: Sequence[str] | None, quiet: bool
+) -> dict[str, Any]:
     write_header(run, config_to_dict(cfg), argv, resumed=False)
     t0 = time.perf_counter()
     if cfg.algo == "oracle":

@@ -10,12 +10,20 @@ YAML 1.1 (PyYAML) reads ``1e6`` and ``3e-4`` as *strings* (a float needs a dot:
 ``1.0e+6``). Numeric fields therefore accept such strings explicitly, and an integer
 field accepts ``1e6``, ``1_000_000`` or ``1000000.0`` when the value is integral, so a
 budget written either way means the same number.
+
+The loader is defensive: YAML aliases (``*name``, the "billion laughs" bomb) are
+refused, files over ``MAX_CONFIG_BYTES`` and deeper than Python's recursion are a
+clear error, error messages show a bounded ``repr`` of a value only after its type
+was checked, a file that sets no key (or a config where every key has its default)
+is refused, and ``check_runnable`` builds the environment once so that anything
+wrong with a run shows before its folder exists.
 """
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import math
 import operator
 import re
@@ -35,6 +43,7 @@ __all__ = [
     "LogConfig",
     "PPOConfig",
     "apply_overrides",
+    "check_runnable",
     "config_from_dict",
     "config_to_dict",
     "dump_config",
@@ -150,6 +159,7 @@ class EvalConfig:
         "Duty factors to evaluate at (null: env.beta, or a 12-point grid over beta_range).",
         gt=0.75,
         lt=1.0,
+        nonempty=True,
     )
     n_grid: int = _f(12, "Points of the default grid over beta_range.", ge=2)
     success_fraction: float = _f(
@@ -167,7 +177,7 @@ class ExperimentConfig:
 
     name: str = _f("default", "Name of the experiment (used for run folders and tables).")
     algo: Algo = _f("ppo", "'ppo', or a baseline: 'random', 'cma', 'oracle'.")  # noqa: RUF009  (a field() with docs)
-    seed: int = _f(0, "Seed of everything random in the run.", ge=0)
+    seed: int = _f(0, "Seed of everything random in the run (0 to 2**32 - 1).", ge=0, le=2**32 - 1)
     total_steps: int = _f(100_000, "Budget in environment steps (= episodes = evaluations).", ge=1)
     torch_threads: int = _f(1, "torch.set_num_threads for this run.", ge=1)
     env: EnvConfig = field(default_factory=EnvConfig, metadata={"doc": "Environment."})
@@ -212,6 +222,16 @@ def _where(path: str, source: str) -> str:
     return f"{source}: key '{path}'"
 
 
+def _short(value: Any) -> str:
+    """A bounded ``repr``: cheap for any value, however large or deeply nested."""
+    import reprlib
+
+    r = reprlib.Repr()
+    r.maxlevel, r.maxlist, r.maxtuple, r.maxdict, r.maxset = 2, 4, 4, 4, 4
+    r.maxstring, r.maxother = 40, 40
+    return r.repr(value)
+
+
 def _as_number(value: Any) -> float | None:
     """A float from a number or a numeric string such as '1e6' / '300_000', else None."""
     if isinstance(value, bool):
@@ -240,12 +260,25 @@ def _type_name(tp: Any) -> str:
     return str(getattr(tp, "__name__", tp))
 
 
+class _Bad(ConfigError):
+    """A wrong type; the message (with a bounded repr of the value) is built on demand."""
+
+    def __init__(self, path: str, source: str, tp: Any, value: Any) -> None:
+        super().__init__(path)
+        self._args = (path, source, tp, value)
+
+    def __str__(self) -> str:
+        path, source, tp, value = self._args
+        return (
+            f"{_where(path, source)}: expected {_type_name(tp)}, got {_short(value)} "
+            f"({type(value).__name__})"
+        )
+
+
 def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
     """``value`` as type ``tp``, or ConfigError naming ``path`` and ``source``."""
     origin = typing.get_origin(tp)
-    bad = ConfigError(
-        f"{_where(path, source)}: expected {_type_name(tp)}, got {value!r} ({type(value).__name__})"
-    )
+    bad = _Bad(path, source, tp, value)
     if origin in (typing.Union, types.UnionType):
         args = typing.get_args(tp)
         if value is None:
@@ -288,6 +321,8 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
     if origin is dict:
         if not isinstance(value, Mapping) or not all(isinstance(k, str) for k in value):
             raise bad
+        for k, v in value.items():  # env.kwargs: plain YAML scalars and short lists only
+            _check_plain(v, f"{path}.{k}", source)
         return dict(value)
     if tp is bool:
         if isinstance(value, bool):
@@ -308,6 +343,26 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
             return value
         raise bad
     raise ConfigError(f"{_where(path, source)}: unsupported type {tp!r}")  # pragma: no cover
+
+
+def _check_plain(value: Any, path: str, source: str, depth: int = 0) -> None:
+    """A keyword value for the environment: a number, string, bool, null, or a list of at
+    most 64 of them (two levels deep), nothing bigger."""
+    if value is None or isinstance(value, bool | int | float):
+        return
+    if isinstance(value, str):
+        if len(value) > 1000:
+            raise ConfigError(f"{_where(path, source)}: a string of {len(value)} characters")
+        return
+    if isinstance(value, list) and depth < 2 and len(value) <= 64:
+        for i, v in enumerate(value):
+            _check_plain(v, f"{path}[{i}]", source, depth + 1)
+        return
+    raise ConfigError(
+        f"{_where(path, source)}: an environment keyword must be a number, string, bool or "
+        f"a short list of them, got a {type(value).__name__}"
+        + (f" of {len(value)} items" if isinstance(value, list | dict) else "")
+    )
 
 
 _RANGE_OPS: dict[str, Callable[[float, float], bool]] = {
@@ -371,6 +426,11 @@ def _check_env(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(f"{_where('env.kwargs', source)}: {exc}") from None
 
 
+_NAME_RE = re.compile(r"^[A-Za-z0-9_+-][A-Za-z0-9_.+-]{0,99}$")
+"""A config name: one path component that stays inside its parent (no '.', '..' or
+hidden names), at most 100 characters."""
+
+
 def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
     env = cfg.env
     if (env.beta is None) == (env.beta_range is None):
@@ -387,9 +447,10 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         )
     if cfg.algo == "ppo" and rollout < 2:
         raise ConfigError(f"{_where('ppo.n_envs', source)}: n_envs * n_steps must be >= 2")
-    if not cfg.name or not re.match(r"^[A-Za-z0-9_.+-]+$", cfg.name):
+    if not _NAME_RE.match(cfg.name):
         raise ConfigError(
-            f"{_where('name', source)}: {cfg.name!r} must be letters, digits and _ . + -"
+            f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
+            "(not starting with a dot; it names the run folder runs/NAME)"
         )
     if cfg.contextual and cfg.algo in ("random", "cma"):
         raise ConfigError(
@@ -432,20 +493,60 @@ def _yaml() -> Any:
     return yaml
 
 
-def read_yaml(path: str | Path) -> Any:
-    """Parse one YAML file; errors name the file."""
+MAX_CONFIG_BYTES = 1_000_000
+"""Largest config or sweep file read (bytes)."""
+
+
+@functools.cache
+def _no_alias_loader() -> Any:
+    """A ``yaml.SafeLoader`` that refuses aliases (``*name``): a config never needs them,
+    and nested aliases expand exponentially (the "billion laughs" bomb)."""
     yaml = _yaml()
-    p = Path(path)
+
+    class NoAliasLoader(yaml.SafeLoader):  # type: ignore[misc, name-defined]
+        def compose_node(self, parent: Any, index: Any) -> Any:
+            if self.check_event(yaml.AliasEvent):
+                event = self.peek_event()
+                raise yaml.composer.ComposerError(
+                    None, None, "aliases (*name) are not allowed in a config", event.start_mark
+                )
+            return super().compose_node(parent, index)
+
+    return NoAliasLoader
+
+
+def parse_yaml(text: str, where: str) -> Any:
+    """Parse YAML text without aliases; errors name ``where`` (a file or ``--set``)."""
+    yaml = _yaml()
     try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read {p}: {exc.strerror}") from None
-    try:
-        return yaml.safe_load(text) or {}
+        return yaml.load(text, Loader=_no_alias_loader())
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise ConfigError(f"{p}: not valid YAML{where}") from None
+        at = f" at line {mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None)
+        why = f": {problem}" if problem and "alias" in str(problem) else ""
+        raise ConfigError(f"{where}: not valid YAML{at}{why}") from None
+    except RecursionError:
+        raise ConfigError(f"{where}: not a config: the YAML is nested too deeply") from None
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Parse one YAML file (no aliases, at most ``MAX_CONFIG_BYTES``); errors name the
+    file. An empty file (or one of comments only) reads as ``{}``."""
+    p = Path(path)
+    try:
+        with open(p, "rb") as fh:
+            raw = fh.read(MAX_CONFIG_BYTES + 1)
+    except OSError as exc:
+        raise ConfigError(f"cannot read {p}: {exc.strerror}") from None
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise ConfigError(f"{p}: larger than {MAX_CONFIG_BYTES:,} bytes; not a config")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{p}: not UTF-8 text (byte {exc.start})") from None
+    data = parse_yaml(text, str(p))
+    return {} if data is None else data
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -454,11 +555,7 @@ def parse_override(text: str) -> tuple[str, Any]:
     key = key.strip()
     if not sep or not key:
         raise ConfigError(f"--set {text!r}: expected KEY=VALUE, e.g. ppo.learning_rate=1e-3")
-    yaml = _yaml()
-    try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError:
-        raise ConfigError(f"--set {text!r}: the value is not valid YAML") from None
+    value = parse_yaml(raw, f"--set {_short(text)}") if raw.strip() else None
     return key, value
 
 
@@ -494,6 +591,11 @@ def load_config(
     data = read_yaml(path)
     if not isinstance(data, Mapping):
         raise ConfigError(f"{path}: the top level must be a mapping of keys")
+    if not data:
+        raise ConfigError(
+            f"{path}: empty config (it sets no key); write the keys of the experiment, "
+            "see configs/ and docs/agents.md"
+        )
     if overrides:
         if isinstance(overrides, Mapping):
             ov = dict(overrides)
@@ -503,7 +605,79 @@ def load_config(
         source = f"{path} (with --set {', '.join(ov)})"
     else:
         source = str(path)
-    return config_from_dict(data, source)
+    cfg = config_from_dict(data, source)
+    if config_to_dict(cfg) == config_to_dict(ExperimentConfig()):
+        raise ConfigError(
+            f"{source}: every key has its default value; write the keys of the experiment "
+            "(name, budget, environment), see configs/ and docs/agents.md"
+        )
+    return cfg
+
+
+def _env_keywords(env_id: str) -> set[str] | None:
+    """The keyword arguments the environment class of ``env_id`` takes (None: unknown)."""
+    import inspect
+
+    import gymnasium as gym
+
+    try:
+        entry = gym.spec(env_id).entry_point
+        cls = gym.envs.registration.load_env_creator(entry) if isinstance(entry, str) else entry
+        if cls is None:
+            return None
+        params = inspect.signature(cls).parameters.values()
+    except (gym.error.Error, TypeError, ValueError, ImportError, AttributeError):
+        return None
+    if any(p.kind is p.VAR_KEYWORD for p in params):
+        return None
+    return {p.name for p in params if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)}
+
+
+def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
+    """Check what the type and range checks cannot: build the configured environment once
+    (unknown or bad ``env.kwargs``, an unregistered ``env.id``) and check that every
+    evaluation beta has a positive optimum, so that a run fails before its folder exists.
+
+    Raises:
+        ConfigError: naming ``source``.
+    """
+    import gymnasium as gym
+
+    import creep_env.envs  # noqa: F401  (registers the ids)
+
+    source = source or f"config '{cfg.name}'"
+    if cfg.env.id not in gym.registry:
+        raise ConfigError(f"{_where('env.id', source)}: {_short(cfg.env.id)} is not registered")
+    known = _env_keywords(cfg.env.id)
+    if known is not None:
+        for key in cfg.env.kwargs:
+            if key not in known:
+                raise ConfigError(
+                    f"{_where('env.kwargs.' + key, source)}: not a keyword of {cfg.env.id} "
+                    f"(known: {', '.join(sorted(known))})"
+                )
+    try:
+        env = gym.make(cfg.env.id, **cfg.env_kwargs())
+    except (gym.error.Error, TypeError, ValueError) as exc:
+        text = " ".join(str(exc).split()).split(" was raised from the environment creator")[0]
+        raise ConfigError(f"{_where('env', source)}: {text}") from None
+    try:
+        task = getattr(env.unwrapped, "task", None)
+        if task is not None:
+            for b in cfg.eval_betas():
+                opt = task.optimum(b)
+                if opt is None or not opt > 0.0:
+                    raise ConfigError(
+                        f"{_where('eval.betas', source)}: no creeping gait with a positive "
+                        f"margin exists at beta = {b} for this environment"
+                    )
+    finally:
+        env.close()
+    if cfg.algo == "cma":
+        try:
+            import cma  # noqa: F401
+        except ModuleNotFoundError:
+            raise ConfigError(f"{_where('algo', source)}: cma needs the cma package") from None
 
 
 def dump_config(cfg: ExperimentConfig, path: str | Path) -> None:

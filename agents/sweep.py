@@ -36,8 +36,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from agents.config import config_to_dict, load_config, read_yaml
-from agents.runs import RunError, atomic_write_json, is_finished, read_evaluation
+from agents.config import check_runnable, load_config, read_yaml
+from agents.runs import atomic_write_json, hold_lock, is_finished, read_evaluation
 from agents.sweep_spec import RunResult, RunSpec, SweepError
 
 __all__ = [
@@ -134,31 +134,62 @@ def load_sweep(path: str | Path) -> Sweep:
     return Sweep(p, Path(data["out"]), parsed)
 
 
-def _label(assignment: Sequence[tuple[str, Any]]) -> str:
+def _label_value(value: Any, where: str) -> str:
+    if isinstance(value, list | tuple) and len(value) <= 16:
+        return "-".join(_label_value(v, where) for v in value)
+    if value is None or isinstance(value, bool | int | float | str):
+        text = str(value)
+        if len(text) <= 64:
+            return text
+    raise SweepError(
+        f"{where}: grid values must be numbers, strings or short lists of them (they name "
+        f"the run folders), got a {type(value).__name__}"
+    )
+
+
+def _label(assignment: Sequence[tuple[str, Any]], where: str = "sweep") -> str:
+    """The folder name of one grid point (``beta=0.8,lr=0.001``): one path component,
+    refused if it could leave the sweep's folder (``/``, ``\\``, ``..``) or hide itself."""
     if not assignment:
         return "default"
     parts = []
     for key, value in assignment:
         short = key.rsplit(".", 1)[-1]
-        if isinstance(value, list | tuple):
-            value = "-".join(str(v) for v in value)
-        parts.append(f"{short}={value}")
-    return ",".join(parts)
+        parts.append(f"{short}={_label_value(value, where)}")
+    label = ",".join(parts)
+    bad = next((c for c in ("/", "\\", "\0") if c in label), None)
+    if bad is not None or label.startswith(".") or len(label) > 200:
+        why = f"contains {bad!r}" if bad else "starts with '.'" if label[:1] == "." else "is long"
+        raise SweepError(
+            f"{where}: the grid label {label[:80]!r} {why}; run folders must stay inside 'out' "
+            "(use grid values without path separators)"
+        )
+    return label
 
 
-def expand(sweep: Sweep) -> list[RunSpec]:
-    """All runs of a sweep, checked (each config loads) and with distinct folders."""
+def expand(sweep: Sweep, *, check: bool = True) -> list[RunSpec]:
+    """All runs of a sweep, checked and with distinct folders inside ``out``.
+
+    Every config must load; with ``check`` each grid point's environment is also built
+    once (``check_runnable``), so a bad value fails the sweep before any run starts."""
     specs: list[RunSpec] = []
     seen: dict[str, RunSpec] = {}
-    for group in sweep.groups:
+    root = sweep.out.resolve()
+    for gi, group in enumerate(sweep.groups):
         keys = list(group["grid"])
         for values in itertools.product(*(group["grid"][k] for k in keys)):
             assignment = list(zip(keys, values, strict=True))
             overrides = tuple(assignment) + tuple(group["set"].items())
-            label = _label(assignment)
+            label = _label(assignment, f"{sweep.path}: groups[{gi}]")
+            checked = not check
             for seed in group["seeds"]:
                 cfg = load_config(group["config"], {**dict(overrides), "seed": seed})
+                if not checked:
+                    check_runnable(cfg, f"{group['config']} (grid {label})")
+                    checked = True
                 run_dir = sweep.out / cfg.name / label / f"seed_{seed}"
+                if not run_dir.resolve().is_relative_to(root):  # pragma: no cover - belt
+                    raise SweepError(f"{sweep.path}: run folder {run_dir} is outside {sweep.out}")
                 spec = RunSpec(group["config"], overrides, seed, str(run_dir), label)
                 if str(run_dir) in seen:
                     raise SweepError(
@@ -179,15 +210,8 @@ def run_one(spec: RunSpec) -> RunResult:
             ev = read_evaluation(run_dir)
             return RunResult(spec.run_dir, "skipped", bool(ev.get("success")), 0.0)
         cfg = load_config(spec.config, spec.override_dict())
+        # a half-done folder is resumed; train / run_baseline refuse one of another config
         resume = (run_dir / "config.yaml").exists()
-        if resume:
-            from agents.config import config_from_dict
-
-            old = config_from_dict(read_yaml(run_dir / "config.yaml"), str(run_dir))
-            if config_to_dict(old) != config_to_dict(cfg):
-                raise RunError(
-                    f"{run_dir} holds a run with another config; remove it or change 'out'"
-                )
         argv = spec.argv()
         if cfg.algo == "ppo":
             from agents.train import train
@@ -225,7 +249,41 @@ class SerialExecutor:
             yield fn(spec)
 
 
-def _init_worker() -> None:
+_PR_SET_PDEATHSIG = 1
+_WATCH_EVERY_S = 0.5
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Make this worker end when the sweep process ends, however it ends (kill -9 too):
+    on Linux the kernel sends SIGKILL when the parent dies (``PR_SET_PDEATHSIG``);
+    everywhere a daemon thread exits as soon as the parent pid changes (re-parenting)."""
+    import signal
+    import sys
+    import threading
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no prctl: the thread suffices
+            pass
+
+    def watch() -> None:
+        while True:
+            if os.getppid() != parent_pid:
+                os._exit(1)
+            time.sleep(_WATCH_EVERY_S)
+
+    if os.getppid() != parent_pid:  # the parent died before prctl took effect
+        os._exit(1)
+    threading.Thread(target=watch, name="creep-parent-watch", daemon=True).start()
+
+
+def _init_worker(parent_pid: int | None = None) -> None:
+    if parent_pid is not None:
+        _die_with_parent(parent_pid)
     os.environ["OMP_NUM_THREADS"] = "1"
     os.environ["MKL_NUM_THREADS"] = "1"
     try:
@@ -236,7 +294,14 @@ def _init_worker() -> None:
 
 
 class LocalExecutor:
-    """A process pool on this machine, ``max_parallel`` workers with one torch thread each."""
+    """A process pool on this machine, ``max_parallel`` workers with one torch thread each.
+
+    The workers die with the sweep process: if it is killed (any signal, kill -9
+    included) each worker is killed by the kernel or exits by itself within a second
+    (``_die_with_parent``); if the sweep stops on an exception or an interrupt, the
+    workers are killed before ``map`` returns. The runs they leave half done resume from
+    their last complete checkpoint on the next ``creep sweep``.
+    """
 
     def __init__(self, max_parallel: int | None = None) -> None:
         cores = os.cpu_count() or 1
@@ -255,12 +320,19 @@ class LocalExecutor:
             return
         ctx = mp.get_context("spawn")
         workers = min(self.max_parallel, len(specs))
-        pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker)
+        pool = ProcessPoolExecutor(
+            workers, mp_context=ctx, initializer=_init_worker, initargs=(os.getpid(),)
+        )
+        clean = False
         try:
             futures = [pool.submit(fn, s) for s in specs]
             for fut in as_completed(futures):
                 yield fut.result()
+            clean = True
         finally:
+            if not clean:  # an exception, an interrupt or the caller stopped: kill the runs
+                for proc in list(getattr(pool, "_processes", {}).values()):
+                    proc.kill()
             pool.shutdown(wait=True, cancel_futures=True)
 
 
@@ -294,10 +366,27 @@ def run_sweep(
 ) -> list[RunResult]:
     """Expand a sweep, run what is not finished, write ``<out>/sweep.json`` and compare.
 
-    Returns the results of every run (finished ones as 'skipped').
+    Returns the results of every run (finished ones as 'skipped'). The sweep holds an
+    exclusive lock on ``out`` (``.sweep.lock``) while it runs: a second sweep on the same
+    folder is refused at once (``LockedError``, naming the first one's pid).
     """
     sweep = load_sweep(sweep_path)
     specs = expand(sweep)
+    with hold_lock(sweep.out, "a sweep", SWEEP_LOCK):
+        return _run_locked(sweep, specs, executor, log, compare)
+
+
+SWEEP_LOCK = ".sweep.lock"
+"""Lock file of a sweep's ``out`` folder, held while ``creep sweep`` runs."""
+
+
+def _run_locked(
+    sweep: Sweep,
+    specs: list[RunSpec],
+    executor: Executor,
+    log: Callable[[str], None],
+    compare: bool,
+) -> list[RunResult]:
     todo = [s for s in specs if not is_finished(s.run_dir)]
     results = [
         RunResult(s.run_dir, "skipped", bool(read_evaluation(s.run_dir).get("success")), 0.0)

@@ -15,12 +15,23 @@ which the singular optimum needs (zero gap weights in the ordered encoding).
 Resume: checkpoints are taken at rollout boundaries together with the torch RNG
 state, the environment's generator state and the next observation, so a resumed run
 continues exactly as the uninterrupted run would have (test_agents checks it).
+
+A checkpoint is three files in ``checkpoints/``: ``step_<N>.zip`` (the model),
+``step_<N>.rng.pt`` (the generators and the next observation) and the manifest
+``step_<N>.json`` (steps, wall time, learning-curve rows so far, and the size and
+SHA-256 of the other two). Each is written atomically, the manifest last, so a kill at
+any moment leaves either a complete checkpoint or a torn one without a valid manifest;
+resume takes the newest complete checkpoint and says which torn ones it skipped
+(``latest_checkpoint``), then checks ``progress.csv`` against the manifest.
 """
 
 from __future__ import annotations
 
+import hashlib
+import io
 import json
 import math
+import re
 import sys
 import time
 from collections.abc import Sequence
@@ -29,11 +40,20 @@ from typing import Any, cast
 
 import numpy as np
 
-from agents.config import ExperimentConfig, config_to_dict
+from agents.config import ExperimentConfig, check_runnable, config_to_dict
 from agents.evaluate import PolicySource, curve_point, final_evaluation
-from agents.runs import ProgressLog, RunError, atomic_write_json, is_finished, write_header
+from agents.runs import (
+    ProgressLog,
+    RunError,
+    atomic_write_bytes,
+    atomic_write_json,
+    check_owner,
+    is_finished,
+    lock_run,
+    write_header,
+)
 
-__all__ = ["latest_checkpoint", "make_vec_env", "train"]
+__all__ = ["latest_checkpoint", "make_vec_env", "read_manifest", "save_checkpoint", "train"]
 
 
 def make_vec_env(cfg: ExperimentConfig, n_envs: int | None = None) -> Any:
@@ -122,12 +142,93 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     )
 
 
-def latest_checkpoint(run_dir: Path) -> Path | None:
-    """The checkpoint with the most env steps (its ``.zip``), or None."""
-    ckpts = sorted(
-        (run_dir / "checkpoints").glob("step_*.zip"), key=lambda p: int(p.stem.split("_")[1])
+# ------------------------------------------------------------------ checkpoints
+_CKPT_RE = re.compile(r"^step_(\d{1,15})\.(zip|rng\.pt|json)$")
+_CKPT_PARTS = (".zip", ".rng.pt")
+
+
+def _digest(data: bytes) -> dict[str, Any]:
+    return {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+
+
+def save_checkpoint(
+    ckdir: Path, steps: int, model: Any, aux: dict[str, Any], meta: dict[str, Any]
+) -> Path:
+    """Write checkpoint ``step_<steps>`` into ``ckdir``: the model and ``aux`` (saved with
+    ``torch.save``) atomically, then the manifest (``meta`` plus ``env_steps`` and the
+    parts' sizes and hashes), atomically and last. Returns the manifest's path."""
+    import torch
+
+    ckdir.mkdir(parents=True, exist_ok=True)
+    stem = f"step_{steps}"
+    parts: dict[str, bytes] = {}
+    buf = io.BytesIO()
+    model.save(buf)
+    parts[stem + ".zip"] = buf.getvalue()
+    buf = io.BytesIO()
+    torch.save(aux, buf)
+    parts[stem + ".rng.pt"] = buf.getvalue()
+    for name, data in parts.items():
+        atomic_write_bytes(ckdir / name, data)
+    manifest = {**meta, "env_steps": steps, "files": {n: _digest(d) for n, d in parts.items()}}
+    path = ckdir / f"{stem}.json"
+    atomic_write_json(path, manifest)
+    return path
+
+
+def _manifest_problem(ckdir: Path, steps: int) -> tuple[dict[str, Any] | None, str]:
+    """``(manifest, "")`` of a complete checkpoint, or ``(None, why not)``."""
+    path = ckdir / f"step_{steps}.json"
+    try:
+        meta = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return None, "no manifest"
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None, "unreadable manifest"
+    if not isinstance(meta, dict) or meta.get("env_steps") != steps:
+        return None, "manifest of another step"
+    files = meta.get("files")
+    for suffix in _CKPT_PARTS:
+        name = f"step_{steps}{suffix}"
+        try:
+            data = (ckdir / name).read_bytes()
+        except OSError:
+            return None, f"{name} missing"
+        if isinstance(files, dict):  # written by save_checkpoint
+            if files.get(name) != _digest(data):
+                return None, f"{name} does not match its manifest"
+        elif not data:  # an older manifest without sizes: the part must at least be there
+            return None, f"{name} is empty"
+    return meta, ""
+
+
+def latest_checkpoint(run_dir: Path, *, warn: bool = True) -> Path | None:
+    """The newest *complete* checkpoint (its ``.zip``), or None.
+
+    Newer torn checkpoints (a part or the manifest missing, empty or not matching, as a
+    kill during a save leaves them) are skipped, each with a one-line warning on stderr.
+    """
+    ckdir = run_dir / "checkpoints"
+    steps = sorted(
+        {int(m.group(1)) for p in ckdir.glob("step_*") if (m := _CKPT_RE.match(p.name))},
+        reverse=True,
     )
-    return ckpts[-1] if ckpts else None
+    for s in steps:
+        meta, why = _manifest_problem(ckdir, s)
+        if meta is not None:
+            return ckdir / f"step_{s}.zip"
+        if warn:
+            print(
+                f"creep: warning: {ckdir}: skipping torn checkpoint step_{s} ({why})",
+                file=sys.stderr,
+            )
+    return None
+
+
+def read_manifest(ckpt: Path) -> dict[str, Any]:
+    """The manifest of a checkpoint found by ``latest_checkpoint`` (its ``.zip`` path)."""
+    meta: dict[str, Any] = json.loads(ckpt.with_suffix(".json").read_text(encoding="utf-8"))
+    return meta
 
 
 def _make_callback(
@@ -177,10 +278,6 @@ def _make_callback(
             self.bar.set_postfix(ratio=f"{row['ratio_min']:.3f}", seq=row["sequences"])
 
         def _save_checkpoint(self) -> None:
-            ckdir = run_dir / "checkpoints"
-            ckdir.mkdir(exist_ok=True)
-            stem = ckdir / f"step_{self.num_timesteps}"
-            self.model.save(str(stem) + ".zip")
             venv = cast(Any, self.training_env).unwrapped.venv
             aux = {
                 "torch_rng": torch.get_rng_state(),
@@ -190,15 +287,13 @@ def _make_callback(
                 "last_obs": self.model._last_obs,
                 "last_episode_starts": self.model._last_episode_starts,
             }
-            torch.save(aux, str(stem) + ".rng.pt")
-            atomic_write_json(
-                str(stem) + ".json",
-                {
-                    "env_steps": self.num_timesteps,
-                    "wall_time": self._wall(),
-                    "first_success": state["first_success"],
-                },
-            )
+            log.sync()
+            meta = {
+                "wall_time": self._wall(),
+                "first_success": state["first_success"],
+                "progress_rows": log.rows,
+            }
+            save_checkpoint(run_dir / "checkpoints", self.num_timesteps, self.model, aux, meta)
 
         def _on_rollout_start(self) -> None:
             # parameters are those after the last update; the next rollout starts here
@@ -223,6 +318,21 @@ def _make_callback(
     return RunCallback()
 
 
+def _restore(model: Any, venv: Any, ckpt: Path, seed: int) -> None:
+    """The generators and the next observation of checkpoint ``ckpt``."""
+    import torch
+
+    aux = torch.load(str(ckpt.with_suffix("")) + ".rng.pt", weights_only=False)
+    torch.set_rng_state(aux["torch_rng"])
+    np.random.set_state(aux["numpy_rng"])  # noqa: NPY002
+    inner = venv.unwrapped.venv
+    inner.reset(seed=seed)  # creates the generator, then restore its state
+    inner.np_random.bit_generator.state = aux["env_rng"]
+    inner._beta = aux["env_beta"]
+    model._last_obs = aux["last_obs"]
+    model._last_episode_starts = aux["last_episode_starts"]
+
+
 def train(
     cfg: ExperimentConfig,
     run_dir: str | Path,
@@ -233,62 +343,79 @@ def train(
 ) -> dict[str, Any]:
     """Train PPO as configured into ``run_dir``; returns the final evaluation.
 
+    Everything that can be checked is checked before the folder is created or touched
+    (the config, the environment it builds, the folder's owner, the checkpoint and the
+    learning curve to resume); while it trains the process holds the folder's lock.
+
     Args:
         cfg: the resolved experiment config (``algo == "ppo"``).
         run_dir: run folder (created). With ``resume``, it must hold this run's config.
         argv: the command to record in command.txt (default ``sys.argv``).
-        resume: continue from the last checkpoint (or start over if there is none).
+        resume: continue from the newest complete checkpoint (or start over if there is
+            none).
         quiet: no progress bar.
+
+    Raises:
+        RunError: another algorithm's or config's folder, a finished run (without
+            ``resume``), a folder in use (``LockedError``, naming the holder's pid), or a
+            learning curve that does not match the checkpoint.
     """
+    if cfg.algo != "ppo":
+        raise RunError(f"config algo is {cfg.algo!r}; use `creep baseline {cfg.algo}`")
+    check_runnable(cfg)
+    run = Path(run_dir)
+    if is_finished(run) and not resume:
+        raise RunError(f"{run} already holds a finished run; choose another --out")
+    with lock_run(run):
+        return _train_locked(cfg, run, argv, resume, quiet)
+
+
+def _train_locked(
+    cfg: ExperimentConfig, run: Path, argv: Sequence[str] | None, resume: bool, quiet: bool
+) -> dict[str, Any]:
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.utils import set_random_seed
 
-    if cfg.algo != "ppo":
-        raise RunError(f"config algo is {cfg.algo!r}; use `creep baseline {cfg.algo}`")
-    run = Path(run_dir)
     if is_finished(run):
         if resume:
             return dict(json.loads((run / "evaluation.json").read_text(encoding="utf-8")))
         raise RunError(f"{run} already holds a finished run; choose another --out")
-    if not resume and (run / "config.yaml").exists():
-        raise RunError(f"{run} already holds a run; use --resume {run} or another --out")
+    check_owner(run, config_to_dict(cfg), restart=resume)
     torch.set_num_threads(cfg.torch_threads)
     ckpt = latest_checkpoint(run) if resume else None
+    state: dict[str, Any] = {"t0": time.perf_counter(), "wall_offset": 0.0, "first_success": None}
+    if ckpt is not None:
+        meta = read_manifest(ckpt)
+        start = int(meta["env_steps"])
+        rows = meta.get("progress_rows")
+        # rows past the checkpoint are dropped, a gap is refused (before anything is written)
+        log = ProgressLog(
+            run / "progress.csv",
+            resume_from_steps=start,
+            expect_rows=int(rows) if rows is not None else None,
+        )
+        state["wall_offset"] = float(meta["wall_time"])
+        fs = meta.get("first_success")
+        state["first_success"] = None if fs is None else (int(fs[0]), float(fs[1]))
+    else:
+        start = 0  # nothing saved yet (or a new run): start over in this folder
+        log = ProgressLog(run / "progress.csv")
     write_header(run, config_to_dict(cfg), argv, resumed=resume and ckpt is not None)
     set_random_seed(cfg.seed)
     venv = make_vec_env(cfg)
     venv.seed(cfg.seed)
     tb_dir = run / "tb" if cfg.log.tensorboard else None
-    state: dict[str, Any] = {"t0": time.perf_counter(), "wall_offset": 0.0, "first_success": None}
     if ckpt is not None:
-        meta = json.loads(ckpt.with_suffix(".json").read_text(encoding="utf-8"))
-        start = int(meta["env_steps"])
-        state["wall_offset"] = float(meta["wall_time"])
-        fs = meta.get("first_success")
-        state["first_success"] = None if fs is None else (int(fs[0]), float(fs[1]))
         model = PPO.load(
             str(ckpt),
             env=venv,
             device="cpu",
             tensorboard_log=None if tb_dir is None else str(tb_dir),
         )
-        aux = torch.load(str(ckpt.with_suffix("")) + ".rng.pt", weights_only=False)
-        torch.set_rng_state(aux["torch_rng"])
-        np.random.set_state(aux["numpy_rng"])  # noqa: NPY002
-        inner = venv.unwrapped.venv
-        inner.reset(seed=cfg.seed)  # creates the generator, then restore its state
-        inner.np_random.bit_generator.state = aux["env_rng"]
-        inner._beta = aux["env_beta"]
-        model._last_obs = aux["last_obs"]
-        model._last_episode_starts = aux["last_episode_starts"]
-        log = ProgressLog(run / "progress.csv", resume_from_steps=start)
+        _restore(model, venv, ckpt, cfg.seed)
     else:
-        if resume and (run / "checkpoints").exists():
-            pass  # nothing saved yet: start over in the same folder
-        start = 0
         model = build_model(cfg, venv, tb_dir)
-        log = ProgressLog(run / "progress.csv")
     callback = _make_callback(cfg, run, log, state, quiet)
     remaining = cfg.total_steps - start
     if remaining > 0:
@@ -298,7 +425,9 @@ def train(
             reset_num_timesteps=ckpt is None,
             tb_log_name="PPO",
         )
-    model.save(str(run / "model.zip"))
+    buf = io.BytesIO()
+    model.save(buf)
+    atomic_write_bytes(run / "model.zip", buf.getvalue())
     wall = state["wall_offset"] + time.perf_counter() - state["t0"]
     venv.close()
     return final_evaluation(

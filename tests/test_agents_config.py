@@ -11,6 +11,7 @@ yaml = pytest.importorskip("yaml")
 from agents.config import (  # noqa: E402
     ConfigError,
     ExperimentConfig,
+    config_from_dict,
     config_to_dict,
     dump_config,
     load_config,
@@ -26,10 +27,12 @@ def write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
     return p
 
 
-def test_defaults_load_from_an_empty_file(tmp_path: Path) -> None:
-    cfg = load_config(write(tmp_path, ""))
+def test_defaults_load_from_an_empty_mapping_but_not_from_an_empty_file(tmp_path: Path) -> None:
+    cfg = config_from_dict({})
     assert cfg == ExperimentConfig()
     assert cfg.eval_betas() == [0.9]
+    with pytest.raises(ConfigError, match="empty config"):  # issue 10, D11
+        load_config(write(tmp_path, ""))
 
 
 @pytest.mark.parametrize(

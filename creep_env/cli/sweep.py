@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import signal
+from types import FrameType
 from typing import Any
 
 __all__ = ["register"]
+
+
+def _interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
@@ -24,6 +30,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         print(f"{len(specs)} runs")
         return 0
     executor = make_executor(args.backend, args.max_parallel, args.address)
+    signal.signal(signal.SIGTERM, _interrupt)  # unwind: the pool kills its workers
     results = run_sweep(args.sweep, executor, compare=not args.no_compare)
     failed = [r for r in results if r.status == "failed"]
     if failed:
