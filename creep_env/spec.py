@@ -75,9 +75,9 @@ class TaskSpec:
     setting); ``geometry=None`` becomes ``LegGeometry.default(n_legs)``.
     """
 
-    beta: float = _setting(0.9, "float", "duty factor in (0, 1]")
+    beta: float = _setting(0.9, "float", "duty factor in (0, 1) (at 1 no foot is ever lifted)")
     beta_range: tuple[float, float] | None = _setting(
-        None, "tuple[float, float] \\| None", "draw beta from U(lo, hi) per episode"
+        None, "tuple[float, float] \\| None", "draw beta from U(lo, hi) per episode (never 1)"
     )
     n_legs: int = _setting(4, "int", f"number of legs, even, 4 to {MAX_LEGS}")
     encoding: str = _setting("ordered", "str", 'action encoding: "ordered" or "raw"')
@@ -213,12 +213,20 @@ def check_snap_tol(snap_tol: Any) -> float:
     return tol
 
 
+_BETA_RANGE = (
+    "{name} = {b} must be in (0, 1): a duty factor below 1 (at 1 no foot is ever lifted "
+    "and no creeping gait exists)"
+)
+
+
 def check_beta(spec: TaskSpec, value: Any, name: str = "beta") -> float:
-    """A duty factor of ``spec``'s task: a number in (0, 1], at least the creeping
-    threshold for the ordered encoding."""
+    """A duty factor of ``spec``'s task: a number in (0, 1), at least the creeping
+    threshold for the ordered encoding. ``beta = 1`` is refused: no foot is ever lifted,
+    the machine stands instead of walking, no creeping gait exists (``creep table``) and
+    the margin of standing would exceed every creeping gait's."""
     b = _number(name, value)
-    if not 0.0 < b <= 1.0:
-        raise SettingError(name, f"{name} = {b} must be in (0, 1] (a duty factor)")
+    if not 0.0 < b < 1.0:
+        raise SettingError(name, _BETA_RANGE.format(name=name, b=b))
     if spec.encoding == "ordered" and b < spec.creeping_threshold:
         raise SettingError(
             name,
@@ -259,8 +267,8 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
             f"unknown encoding {spec.encoding!r}; choose one of {', '.join(ENCODING_NAMES)}",
         )
     out["beta"] = _number("beta", spec.beta)
-    if not 0.0 < out["beta"] <= 1.0:
-        raise SettingError("beta", f"beta = {out['beta']} must be in (0, 1] (a duty factor)")
+    if not 0.0 < out["beta"] < 1.0:
+        raise SettingError("beta", _BETA_RANGE.format(name="beta", b=out["beta"]))
     out["beta_range"] = _beta_range(spec.beta_range)
     object.__setattr__(spec, "n_legs", out["n_legs"])
     lo = out["beta"] if out["beta_range"] is None else out["beta_range"][0]

@@ -119,8 +119,9 @@ def test_mujoco_id_check_env() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"beta": 0.0}, r"beta = 0.0 must be in \(0, 1\]"),
-        ({"beta": 1.2}, r"must be in \(0, 1\]"),
+        ({"beta": 0.0}, r"beta = 0.0 must be in \(0, 1\)"),
+        ({"beta": 1.2}, r"must be in \(0, 1\)"),
+        ({"beta": 1.0}, r"must be in \(0, 1\).*no foot is ever lifted"),  # issue 10, D10
         ({"beta": math.nan}, "must be finite"),
         ({"beta": "0.9"}, "must be a number"),
         ({"beta": 0.7}, "ordered encoding builds creeping gaits"),
@@ -162,6 +163,7 @@ def test_raw_encoding_allows_low_beta_but_not_creeping() -> None:
     env = gym.make(ENV_ID, encoding="raw", beta=0.6)
     env.reset(seed=0)
     for _ in range(20):
+        env.reset()
         _, reward, *_, info = env.step(env.action_space.sample())
         assert not info["creeping"]
         assert info["optimum"] is None and info["regret"] is None
@@ -250,6 +252,7 @@ def test_info_is_plain_json_and_documented_keys() -> None:
     env.reset(seed=0)
     seen_floored = False
     for _ in range(60):
+        env.reset()
         *_, info = env.step(env.action_space.sample())
         assert set(info) == INFO_KEYS
         json.dumps(info, allow_nan=False)
@@ -287,6 +290,7 @@ def test_sequence_optimum_vs_table_i() -> None:
         for seq, k in keys.items():
             action = np.array([*k, 0, 0, 0, 0, 0, 0, 0, 0], dtype=np.float32)
             assert env.encoding.decode(action, 0.9).sequence == seq
+            env.reset()
             *_, info = env.step(action)
             assert info["sequence"] == seq
             assert info["table_i"] == pytest.approx({"1423": 0.15, "1342": 0.1}[seq])
@@ -318,6 +322,8 @@ def test_static_reward_and_stride_length() -> None:
     rng = np.random.default_rng(0)
     for _ in range(40):
         a = rng.uniform(-1, 1, 7).astype(np.float32)
+        env_s.reset()
+        env_l.reset()
         _, r_s, *_, i_s = env_s.step(a)
         _, r_l, *_, i_l = env_l.step(a)
         gait = GaitFormula.from_dict(i_s["gait"])
@@ -404,6 +410,7 @@ def test_returned_arrays_do_not_share_memory() -> None:
     obs0[0] = -5.0
     obs1[0] = -5.0
     info["gait"]["phi"][1] = 0.123
+    env.reset()
     obs2, *_, info2 = env.step(action)
     assert obs2[0] == np.float32(0.9)
     assert info2["gait"]["phi"][1] != 0.123

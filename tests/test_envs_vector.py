@@ -54,7 +54,7 @@ def test_vector_rewards_equal_exact_margin_of_each_gait(kwargs: dict[str, Any]) 
     venv = make_vec(1024, full_info=True, **kwargs)
     rng = np.random.default_rng(0)
     lo, hi = kwargs["beta_range"]
-    grid = np.linspace(lo, hi, 13)  # few distinct betas: few oracle LPs for the full info
+    grid = np.linspace(lo, hi, 14)[:-1]  # few distinct betas (few LPs); beta = 1 is refused
     for _ in range(2):
         venv.reset(seed=0, options={"beta": rng.choice(grid, 1024)})
         _, reward, terminated, truncated, info = venv.step(_actions(venv, rng))

@@ -212,3 +212,52 @@ def test_usage_error_one_line_from_the_installed_command() -> None:
     )  # fmt: skip
     assert res.returncode == 2
     assert res.stderr.count("\n") == 1 and "expected one argument" in res.stderr
+
+
+# --------------------------------------------------- D10 and the env's minor items
+def test_beta_one_is_refused_by_the_environments() -> None:
+    import gymnasium as gym
+
+    import creep_env.envs  # noqa: F401
+
+    for kwargs in ({"beta": 1.0}, {"beta": 1.0, "encoding": "raw"}):
+        with pytest.raises(ValueError, match="no foot is ever lifted"):
+            gym.make("creep_env/CreepingGait-v0", **kwargs)
+    env = gym.make("creep_env/CreepingGait-v0", beta_range=(0.8, 0.9))
+    with pytest.raises(ValueError, match="no foot is ever lifted"):
+        env.reset(seed=0, options={"beta": 1.0})
+    # a range up to 1 never draws beta = 1: before, random search at beta = 1 was paid
+    # 1.10, more than any creeping gait (optimum None, creeping True)
+    from creep_env.envs.creeping_gait import GaitTask
+
+    task = GaitTask(beta_range=(1.0 - 1e-7, 1.0), encoding="raw")
+    rng = np.random.default_rng(0)
+    assert all(task.sample_beta(rng) < 1.0 for _ in range(2000))
+    assert (task.sample_betas(rng, 5000) < 1.0).all()
+
+
+def test_step_after_the_episode_ended_needs_a_reset() -> None:
+    import gymnasium as gym
+
+    import creep_env.envs  # noqa: F401
+
+    env = gym.make("creep_env/CreepingGait-v0")
+    env.reset(seed=0)
+    *_, terminated, _, _ = env.step(env.action_space.sample())
+    assert terminated
+    with pytest.raises(gym.error.ResetNeeded, match="reset"):
+        env.step(env.action_space.sample())  # before: evaluated again
+    env.reset()
+    env.step(env.action_space.sample())
+
+
+@pytest.mark.parametrize("action", [0.5, np.float32(0.5), np.array(0.5), 1])
+def test_scalar_action_is_a_shape_error(action: object) -> None:
+    import gymnasium as gym
+
+    import creep_env.envs  # noqa: F401
+
+    env = gym.make("creep_env/CreepingGait-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(11,\)"):  # before: TypeError not iterable
+        env.step(action)

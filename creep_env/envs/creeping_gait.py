@@ -116,14 +116,15 @@ class GaitTask:
     # ------------------------------------------------------------ contexts
     def sample_beta(self, rng: np.random.Generator) -> float:
         """This episode's duty factor: ``beta``, or a draw from ``beta_range`` rounded to
-        float32 (inward) so that the float32 observation is the exact context."""
+        float32 (inward) so that the float32 observation is the exact context; never 1
+        (no foot lifted: not a gait, see ``creep_env.spec.check_beta``)."""
         if self.beta_range is None:
             return self.beta
         # round_inward on one number, without arrays (same float32 rounding and steps)
         b32 = np.float32(rng.uniform(self.beta_low, self.beta_high))
         if float(b32) < self.beta_low:
             b32 = np.nextafter(b32, np.float32(np.inf))
-        if float(b32) > self.beta_high:
+        if float(b32) > self.beta_high or b32 >= 1.0:
             b32 = np.nextafter(b32, np.float32(-np.inf))
         return float(b32)
 
@@ -138,7 +139,7 @@ class GaitTask:
         b32 = u.astype(np.float32)
         lo32 = b32.astype(np.float64) < self.beta_low
         b32[lo32] = np.nextafter(b32[lo32], np.float32(np.inf))
-        hi32 = b32.astype(np.float64) > self.beta_high
+        hi32 = (b32.astype(np.float64) > self.beta_high) | (b32 >= 1.0)
         b32[hi32] = np.nextafter(b32[hi32], np.float32(-np.inf))
         out: NDArray[np.float64] = b32.astype(np.float64)
         return out
@@ -483,7 +484,7 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     {ARGUMENTS_TABLE}
 
     ``beta_range`` overrides ``beta``. The ordered encoding needs ``beta >= 1 - 1/n`` (3/4
-    for a quadruped); the raw encoding accepts any beta in (0, 1] (below the threshold no
+    for a quadruped); the raw encoding accepts any beta in (0, 1) (below the threshold no
     gait is creeping, and the margin is negative). Bad values raise ``ValueError`` at
     construction.
 
@@ -511,6 +512,8 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self._obs = np.array([self.task.beta], dtype=np.float32)
         """``[beta]`` of the current episode; ``reset`` and ``step`` return copies."""
         self._last: tuple[GaitFormula, dict[str, Any], float] | None = None
+        self._ended = False
+        """The episode's one step was taken: ``step`` needs a ``reset`` first."""
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -529,6 +532,7 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
             self._obs = np.array([beta], dtype=np.float32)
         self._beta = beta
         self._last = None
+        self._ended = False
         return self._obs.copy(), {"beta": beta}
 
     def step(
@@ -538,7 +542,13 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         beta = self._beta
         if beta is None:
             raise gym.error.ResetNeeded("call reset() before step()")
+        if self._ended:
+            raise gym.error.ResetNeeded(
+                "the episode has ended (terminated=True after its one step): call reset() "
+                "before step()"
+            )
         reward, info = self.task.evaluate_action(action, beta)
+        self._ended = True
         if self.render_mode is not None:
             g = info["gait"]
             self._last = (GaitFormula(beta, g["gamma"], g["delta"], g["phi"]), info, reward)

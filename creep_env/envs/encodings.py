@@ -154,7 +154,13 @@ class Encoding(ABC):
             ):
                 return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in vals]
         else:
-            vals = list(action)
+            try:
+                vals = list(action)
+            except TypeError:  # a scalar
+                raise ValueError(
+                    f"action must have shape ({self.dim},), got a {type(action).__name__} "
+                    f"of shape {np.shape(action)}"
+                ) from None
         if type(vals) is not list or len(vals) != self.dim or (vals and isinstance(vals[0], list)):
             raise ValueError(
                 f"action must have shape ({self.dim},), got {np.shape(action)} "
