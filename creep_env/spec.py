@@ -77,7 +77,7 @@ class TaskSpec:
 
     beta: float = _setting(0.9, "float", "duty factor in (0, 1) (at 1 no foot is ever lifted)")
     beta_range: tuple[float, float] | None = _setting(
-        None, "tuple[float, float] \\| None", "draw beta from U(lo, hi) per episode (never 1)"
+        None, "tuple[float, float] \\| None", "draw beta from U(lo, hi) per episode, < 1"
     )
     n_legs: int = _setting(4, "int", f"number of legs, even, 4 to {MAX_LEGS}")
     encoding: str = _setting("ordered", "str", 'action encoding: "ordered" or "raw"')
