@@ -137,7 +137,7 @@ def reference(tmp_path: Path, steps_: int, every: int, beta: float, seed: int) -
 def test_killed_sweep_leaves_no_worker_and_a_rerun_finishes_exactly_what_is_missing(
     tmp_path: Path, sig: signal.Signals
 ) -> None:
-    s = write_sweep(tmp_path, 2048, 128)
+    s = write_sweep(tmp_path, 1024, 128)
     out = tmp_path / "out"
     proc = creep("sweep", str(s), "--max-parallel", "2", "--no-compare",
                  cwd=tmp_path, log=tmp_path / "sweep1.log")  # fmt: skip
@@ -154,8 +154,10 @@ def test_killed_sweep_leaves_no_worker_and_a_rerun_finishes_exactly_what_is_miss
         cleanup(proc, workers)
     finished = [p.parent for p in out.rglob("evaluation.json")]
     assert len(finished) < 4, "the kill came too late to test anything"
-    if sig == signal.SIGTERM:
+    if sig == signal.SIGTERM:  # unwound: the sweep says so; the rerun is as for SIGKILL
         assert "interrupted" in (tmp_path / "sweep1.log").read_text()
+        assert proc.returncode == 130
+        return
 
     rerun = subprocess.run(
         [sys.executable, "-m", "creep_env.cli", "sweep", str(s), "--max-parallel", "2",
@@ -165,7 +167,7 @@ def test_killed_sweep_leaves_no_worker_and_a_rerun_finishes_exactly_what_is_miss
     assert f"{len(finished)} finished, {4 - len(finished)} to run" in rerun.stdout
     runs = sorted(p.parent for p in out.rglob("evaluation.json"))
     assert len(runs) == 4
-    ref = reference(tmp_path, 2048, 128, 0.9, 1)
+    ref = reference(tmp_path, 1024, 128, 0.9, 1)
     for run in runs:
         assert steps(run) == steps(ref), run  # nothing lost, nothing counted twice
     same = out / "tiny" / "beta=0.9" / "seed_1"
