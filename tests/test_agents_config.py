@@ -92,7 +92,7 @@ def test_out_of_range_names_key_and_file(tmp_path: Path, text: str, key: str) ->
     ("text", "key", "why"),
     [
         ("env:\n  beta: 0.7\n", "env.beta", "creeping threshold"),
-        ("env:\n  beta: 1.5\n", "env.beta", r"must be in \(0, 1\]"),
+        ("env:\n  beta: 1.5\n", "env.beta", r"must be in \(0, 1\)"),
         ("env:\n  beta_range: [0.7, 0.9]\n", "env.beta_range", "creeping threshold"),
         ("env:\n  n_legs: 5\n", "env.n_legs", "even number"),
     ],
