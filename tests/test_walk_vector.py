@@ -66,3 +66,7 @@ def test_make_vec_and_errors() -> None:
         v.step(np.full((3, 2), np.nan, np.float32))
     with pytest.raises(RuntimeError, match="reset"):
         CreepingGaitWalkVectorEnv(2).step(np.zeros((2, 2), np.float32))
+
+
+def test_vector_equals_single_hexapod() -> None:
+    assert _compare(0.9, 7, 200, n_envs=16, n_legs=6, warmup=1.0, window=2.0) > 5

@@ -4,7 +4,8 @@ Reads run folders written by ``python -m agents.walk train`` and writes into
 ``results/walk/``: ``summary.json`` (every run: seed, beta, evaluation), ``curves.png``
 (deterministic return from the evaluation start and training return against steps, the
 optimum dashed), ``gaits.png`` (the learned steady cycle of every run as a gait diagram
-next to Eq. 78's at its longest stroke) and ``curves/*.csv`` (copies of the curves).
+next to Eq. 78's at its longest stroke), ``runs.md`` (the table of runs) and
+``curves/*.csv`` (copies of the curves).
 
 Run: ``python results/walk/plot.py runs/walk/*``.
 """
@@ -117,6 +118,20 @@ def main(runs: list[str]) -> None:
     fig.tight_layout()
     fig.savefig(HERE / "gaits.png", dpi=90)
     plt.close(fig)
+    lines = [
+        "| run | beta | seed | steps | minutes | centre start: sequence, periodic | return | "
+        "ratio | success | random starts: periodic 1423 / fell (of 16) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for s in summary:
+        c, rs = s["center"], s["random_starts"]
+        lines.append(
+            f"| {s['run']} | {s['beta']} | {s['seed']} | {s['steps']:,} | {s['seconds'] / 60:.0f} "
+            f"| {c['sequence']}, {'periodic' if c['periodic'] else 'not periodic'} "
+            f"| {c['return']:+.4f} | {s['ratio_min']:.3f} | {'yes' if s['success'] else 'no'} "
+            f"| {rs['periodic_1423']} / {rs['fell']} |"
+        )
+    (HERE / "runs.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     for s in summary:
         print(json.dumps({k: s[k] for k in ("run", "sequences", "ratio_min", "success")}))
 
