@@ -316,7 +316,9 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
             fell |= newly
             scored = piece & straddle & (t_next > warm)
             if scored.any():
-                m = np.minimum(self._margins(np.maximum(t, warm)), self._margins(t_next))
+                # each piece's start; the end of the last one after the loop (a lift-off
+                # at the end of the others leaves a subset, whose margin is no larger)
+                m = self._margins(np.maximum(t, warm))
                 lowest = np.where(scored & (m < lowest), m, lowest)
             go = active & ~newly
             self.t = np.where(go, t_next, t)
@@ -324,6 +326,10 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
             if active.any():
                 self._lift_due(active, self.t)
         ok = walk & ~fell
+        last = ok & (self.t > warm)
+        if last.any():
+            m = self._margins(self.t)
+            lowest = np.where(last & (m < lowest), m, lowest)
         self.low = np.where(fell, -math.inf, np.where(ok, lowest, self.low))
         scored_now = ok & (self.t > warm)
         self.score = np.where(
