@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from agents.config import ExperimentConfig, check_runnable, config_to_dict
+from agents.config import RL_ALGOS, ExperimentConfig, check_runnable, config_to_dict
 from agents.evaluate import ActionSource, OracleSource, curve_point, final_evaluation, make_task
 from agents.runs import (
     ProgressLog,
@@ -192,8 +192,8 @@ def run_baseline(
     are checked before the folder is created, and the folder is locked while the
     search runs.
     """
-    if cfg.algo == "ppo":
-        raise RunError("config algo is 'ppo'; use `creep train`")
+    if cfg.algo in RL_ALGOS:
+        raise RunError(f"config algo is {cfg.algo!r}; use `creep train`")
     check_runnable(cfg)
     run = Path(run_dir)
     if is_finished(run):

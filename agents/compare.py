@@ -90,7 +90,9 @@ def _relevant(key: str, algo: str) -> bool:
     if key in ("name", "algo"):
         return False
     if key.startswith("ppo."):
-        return algo == "ppo"
+        return algo in ("ppo", "a2c")
+    if key.startswith("offpolicy."):
+        return algo in ("td3", "sac")
     if key.startswith("baseline."):
         return algo in ("random", "cma")
     return True

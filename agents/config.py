@@ -41,6 +41,7 @@ __all__ = [
     "EvalConfig",
     "ExperimentConfig",
     "LogConfig",
+    "OffPolicyConfig",
     "PPOConfig",
     "apply_overrides",
     "check_runnable",
@@ -74,7 +75,11 @@ ENV_ID = "creep_env/CreepingGait-v0"
 """The environment whose settings ``creep_env.spec.TaskSpec`` checks."""
 _ENV_KEYS = ("beta", "beta_range", "encoding", "n_legs")
 """Settings with their own key in the env section (the others go in env.kwargs)."""
-Algo = Literal["ppo", "random", "cma", "oracle"]
+Algo = Literal["ppo", "a2c", "td3", "sac", "random", "cma", "oracle"]
+RL_ALGOS: tuple[str, ...] = ("ppo", "a2c", "td3", "sac")
+"""Algorithms trained by ``creep train`` (stable-baselines3); the others are baselines."""
+OFF_POLICY_ALGOS: tuple[str, ...] = ("td3", "sac")
+"""Trained from a replay buffer, with the ``offpolicy`` section's settings."""
 
 
 @dataclass
@@ -128,6 +133,42 @@ class PPOConfig:
         1.0, "Rewards are multiplied by this for learning (evaluation is unscaled).", gt=0.0
     )
     target_kl: float | None = _f(None, "Stop an update early past this KL (null: never).", gt=0.0)
+    use_sde: bool = _f(False, "State-dependent exploration (gSDE) instead of a fixed Gaussian.")
+    sde_sample_freq: int = _f(
+        -1, "gSDE: resample the noise matrix every k steps (-1: per rollout).", ge=-1
+    )
+    squash_output: bool = _f(False, "gSDE only: squash actions with tanh (else clipped).")
+
+
+@dataclass
+class OffPolicyConfig:
+    """Hyperparameters of stable-baselines3 TD3 and SAC (``algo: td3 | sac``); names as in
+    SB3. One-step episodes: ``gamma`` 0 makes the critic learn the reward itself."""
+
+    n_envs: int = _f(4, "Environments stepped together (one vector env).", ge=1)
+    learning_rate: float = _f(1e-3, "Adam step size of actor and critic.", gt=0.0)
+    lr_schedule: Literal["constant", "linear"] = _f(
+        "constant", "'constant', or 'linear' decay to 0 over total_steps."
+    )
+    buffer_size: int = _f(300_000, "Replay buffer size (transitions).", ge=1)
+    learning_starts: int = _f(1000, "Env steps of random actions before learning.", ge=0)
+    batch_size: int = _f(256, "Minibatch size of each gradient step.", ge=1)
+    train_freq: int = _f(1, "Vector-env steps between updates.", ge=1)
+    gradient_steps: int = _f(
+        -1, "Gradient steps per update (-1: one per env step collected).", ge=-1
+    )
+    tau: float = _f(0.005, "Polyak coefficient of the target networks.", gt=0.0, le=1.0)
+    gamma: float = _f(
+        0.0, "Discount (one-step episodes: 0, the critic is the reward).", ge=0.0, le=1.0
+    )
+    action_noise: float = _f(0.1, "TD3: sd of the Gaussian exploration noise (0: none).", ge=0.0)
+    policy_delay: int = _f(2, "TD3: critic updates per actor update.", ge=1)
+    target_policy_noise: float = _f(0.2, "TD3: target policy smoothing noise sd.", ge=0.0)
+    target_noise_clip: float = _f(0.5, "TD3: clip of the target smoothing noise.", ge=0.0)
+    ent_coef: float | None = _f(None, "SAC: entropy coefficient (null: learned, 'auto').", gt=0.0)
+    use_sde: bool = _f(False, "SAC: state-dependent exploration (gSDE).")
+    net_arch: list[int] = _f([256, 256], "Hidden layer sizes of actor and critic.", ge=1)  # noqa: RUF009  (a field() with docs)
+    activation: Literal["tanh", "relu"] = _f("relu", "Hidden activation.")
 
 
 @dataclass
@@ -176,12 +217,15 @@ class ExperimentConfig:
     """One run: algorithm, budget, seed, environment, hyperparameters, logging, evaluation."""
 
     name: str = _f("default", "Name of the experiment (used for run folders and tables).")
-    algo: Algo = _f("ppo", "'ppo', or a baseline: 'random', 'cma', 'oracle'.")  # noqa: RUF009  (a field() with docs)
+    algo: Algo = _f("ppo", "'ppo', 'a2c', 'td3', 'sac', or a baseline: 'random', 'cma', 'oracle'.")  # noqa: RUF009  (a field() with docs)
     seed: int = _f(0, "Seed of everything random in the run (0 to 2**32 - 1).", ge=0, le=2**32 - 1)
     total_steps: int = _f(100_000, "Budget in environment steps (= episodes = evaluations).", ge=1)
     torch_threads: int = _f(1, "torch.set_num_threads for this run.", ge=1)
     env: EnvConfig = field(default_factory=EnvConfig, metadata={"doc": "Environment."})
-    ppo: PPOConfig = field(default_factory=PPOConfig, metadata={"doc": "PPO."})
+    ppo: PPOConfig = field(default_factory=PPOConfig, metadata={"doc": "PPO (and A2C)."})
+    offpolicy: OffPolicyConfig = field(
+        default_factory=OffPolicyConfig, metadata={"doc": "TD3 and SAC."}
+    )
     baseline: BaselineConfig = field(default_factory=BaselineConfig, metadata={"doc": "Baselines."})
     log: LogConfig = field(default_factory=LogConfig, metadata={"doc": "Logging."})
     eval: EvalConfig = field(default_factory=EvalConfig, metadata={"doc": "Evaluation."})
@@ -447,6 +491,11 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         )
     if cfg.algo == "ppo" and rollout < 2:
         raise ConfigError(f"{_where('ppo.n_envs', source)}: n_envs * n_steps must be >= 2")
+    if cfg.ppo.squash_output and not cfg.ppo.use_sde:
+        raise ConfigError(
+            f"{_where('ppo.squash_output', source)}: needs ppo.use_sde: true (SB3 squashes "
+            "only gSDE policies)"
+        )
     if not _NAME_RE.match(cfg.name):
         raise ConfigError(
             f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "

@@ -26,7 +26,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from agents.config import ExperimentConfig, config_to_dict
+from agents.config import RL_ALGOS, ExperimentConfig, config_to_dict
 from agents.runs import EVALUATION, atomic_write_json, atomic_write_text
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
@@ -381,13 +381,13 @@ def load_source(run_dir: Path, cfg: ExperimentConfig) -> GaitSource:
     """The gait source of a run folder: model.zip (PPO), best_action.json or the oracle."""
     import json
 
-    if cfg.algo == "ppo":
-        from stable_baselines3 import PPO
+    if cfg.algo in RL_ALGOS:
+        import stable_baselines3 as sb3
 
         path = run_dir / "model.zip"
         if not path.exists():
             raise ValueError(f"{run_dir}: no model.zip (is the run finished?)")
-        return PolicySource(PPO.load(str(path), device="cpu"))
+        return PolicySource(getattr(sb3, cfg.algo.upper()).load(str(path), device="cpu"))
     if cfg.algo == "oracle":
         return OracleSource()
     path = run_dir / "best_action.json"

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from agents.config import check_runnable, load_config, read_yaml
+from agents.config import RL_ALGOS, check_runnable, load_config, read_yaml
 from agents.runs import atomic_write_json, hold_lock, is_finished, read_evaluation
 from agents.sweep_spec import RunResult, RunSpec, SweepError
 
@@ -213,7 +213,7 @@ def run_one(spec: RunSpec) -> RunResult:
         # a half-done folder is resumed; train / run_baseline refuse one of another config
         resume = (run_dir / "config.yaml").exists()
         argv = spec.argv()
-        if cfg.algo == "ppo":
+        if cfg.algo in RL_ALGOS:
             from agents.train import train
 
             train(cfg, run_dir, argv=argv, resume=resume, quiet=True)

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from agents.config import ConfigError, load_config
+from agents.config import RL_ALGOS, ConfigError, load_config
 
 __all__ = ["RunResult", "RunSpec", "SweepError"]
 
@@ -40,7 +40,7 @@ class RunSpec:
         from agents.config import ExperimentConfig
 
         cfg: ExperimentConfig = load_config(self.config, self.override_dict())
-        cmd = "train" if cfg.algo == "ppo" else "baseline"
+        cmd = "train" if cfg.algo in RL_ALGOS else "baseline"
         out = ["creep", cmd]
         if cmd == "baseline":
             out.append(cfg.algo)

@@ -1,4 +1,6 @@
-"""PPO (stable-baselines3) on ``creep_env/CreepingGait-v0`` through its native vector env.
+"""PPO, A2C, TD3 and SAC (stable-baselines3) on ``creep_env/CreepingGait-v0`` through its
+native vector env (``algo`` in the config; PPO and A2C read the ``ppo`` section, TD3 and
+SAC the ``offpolicy`` one).
 
 One readable path from a config to a finished run folder (see ``agents.runs``):
 seed everything, build the SB3 ``VecEnv`` adapter over the batched environment,
@@ -23,6 +25,11 @@ SHA-256 of the other two). Each is written atomically, the manifest last, so a k
 any moment leaves either a complete checkpoint or a torn one without a valid manifest;
 resume takes the newest complete checkpoint and says which torn ones it skipped
 (``latest_checkpoint``), then checks ``progress.csv`` against the manifest.
+
+TD3 and SAC (``algo: td3 | sac``) also save their replay buffer beside each checkpoint
+(``step_<N>.buffer.pkl``, written before the manifest) and load it on resume. They
+squash their actions with tanh: the deterministic action reaches the box edge only
+where tanh saturates in float32, not exactly as the clipped Gaussian of PPO does.
 """
 
 from __future__ import annotations
@@ -40,7 +47,13 @@ from typing import Any, cast
 
 import numpy as np
 
-from agents.config import ExperimentConfig, check_runnable, config_to_dict
+from agents.config import (
+    OFF_POLICY_ALGOS,
+    RL_ALGOS,
+    ExperimentConfig,
+    check_runnable,
+    config_to_dict,
+)
 from agents.evaluate import PolicySource, curve_point, final_evaluation
 from agents.runs import (
     ProgressLog,
@@ -88,10 +101,14 @@ def make_vec_env(cfg: ExperimentConfig, n_envs: int | None = None) -> Any:
             self.reward_sum, self.reward_count = 0.0, 0
             return mean
 
-    n = cfg.ppo.n_envs if n_envs is None else n_envs
+    if n_envs is not None:
+        n = n_envs
+    else:
+        n = cfg.offpolicy.n_envs if cfg.algo in OFF_POLICY_ALGOS else cfg.ppo.n_envs
     if cfg.env.id != "creep_env/CreepingGait-v0":
         raise RunError(
-            f"env.id {cfg.env.id!r}: PPO here runs on the batched creep_env/CreepingGait-v0 only"
+            f"env.id {cfg.env.id!r}: {cfg.algo} here runs on the batched "
+            "creep_env/CreepingGait-v0 only"
         )
     base = CreepingGaitSB3VecEnv(num_envs=n, **cfg.env_kwargs())
     return ScaledReward(base, cfg.ppo.reward_scale)
@@ -107,14 +124,108 @@ def _policy_kwargs(cfg: ExperimentConfig) -> dict[str, Any]:
         "activation_fn": act,
         "log_std_init": cfg.ppo.log_std_init,
         "ortho_init": cfg.ppo.ortho_init,
+        **({"squash_output": True} if cfg.ppo.squash_output else {}),
     }
 
 
+def _schedule(value: float, kind: str) -> Any:
+    from stable_baselines3.common.utils import LinearSchedule
+
+    return LinearSchedule(value, 0.0, 1.0) if kind == "linear" else value
+
+
+def algorithm_class(algo: str) -> Any:
+    """The stable-baselines3 class of ``algo`` ('ppo', 'a2c', 'td3', 'sac')."""
+    import stable_baselines3 as sb3
+
+    if algo not in RL_ALGOS:
+        raise RunError(f"algo {algo!r} is not trained by `creep train`; use `creep baseline`")
+    return getattr(sb3, algo.upper())
+
+
+def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
+    """A2C from the ``ppo`` section (the settings the two share)."""
+    from stable_baselines3 import A2C
+
+    p = cfg.ppo
+    return A2C(
+        "MlpPolicy",
+        venv,
+        learning_rate=_schedule(p.learning_rate, p.lr_schedule),
+        n_steps=p.n_steps,
+        gamma=p.gamma,
+        gae_lambda=p.gae_lambda,
+        ent_coef=p.ent_coef,
+        vf_coef=p.vf_coef,
+        max_grad_norm=p.max_grad_norm,
+        normalize_advantage=p.normalize_advantage,
+        use_sde=p.use_sde,
+        sde_sample_freq=p.sde_sample_freq,
+        policy_kwargs=_policy_kwargs(cfg),
+        tensorboard_log=None if tb_dir is None else str(tb_dir),
+        seed=cfg.seed,
+        device="cpu",
+        verbose=0,
+    )
+
+
+def _build_off_policy(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
+    """TD3 or SAC from the ``offpolicy`` section."""
+    import torch
+    from stable_baselines3 import SAC, TD3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    o = cfg.offpolicy
+    act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[o.activation]
+    policy_kwargs: dict[str, Any] = {"net_arch": list(o.net_arch), "activation_fn": act}
+    common: dict[str, Any] = {
+        "learning_rate": _schedule(o.learning_rate, o.lr_schedule),
+        "buffer_size": o.buffer_size,
+        "learning_starts": o.learning_starts,
+        "batch_size": o.batch_size,
+        "tau": o.tau,
+        "gamma": o.gamma,
+        "train_freq": o.train_freq,
+        "gradient_steps": o.gradient_steps,
+        "policy_kwargs": policy_kwargs,
+        "tensorboard_log": None if tb_dir is None else str(tb_dir),
+        "seed": cfg.seed,
+        "device": "cpu",
+        "verbose": 0,
+    }
+    dim = int(np.prod(venv.action_space.shape))
+    if cfg.algo == "td3":
+        noise = None
+        if o.action_noise > 0.0:
+            noise = NormalActionNoise(np.zeros(dim), np.full(dim, o.action_noise))
+        return TD3(
+            "MlpPolicy",
+            venv,
+            action_noise=noise,
+            policy_delay=o.policy_delay,
+            target_policy_noise=o.target_policy_noise,
+            target_noise_clip=o.target_noise_clip,
+            **common,
+        )
+    return SAC(
+        "MlpPolicy",
+        venv,
+        ent_coef="auto" if o.ent_coef is None else o.ent_coef,
+        use_sde=o.use_sde,
+        **common,
+    )
+
+
 def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
-    """PPO from ``cfg.ppo`` on ``venv`` (seeded with ``cfg.seed``)."""
+    """The configured algorithm on ``venv`` (seeded with ``cfg.seed``): PPO or A2C from
+    ``cfg.ppo``, TD3 or SAC from ``cfg.offpolicy``."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.utils import LinearSchedule
 
+    if cfg.algo == "a2c":
+        return _build_a2c(cfg, venv, tb_dir)
+    if cfg.algo in OFF_POLICY_ALGOS:
+        return _build_off_policy(cfg, venv, tb_dir)
     p = cfg.ppo
     lr: Any = p.learning_rate
     if p.lr_schedule == "linear":
@@ -134,6 +245,8 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
         vf_coef=p.vf_coef,
         max_grad_norm=p.max_grad_norm,
         target_kl=p.target_kl,
+        use_sde=p.use_sde,
+        sde_sample_freq=p.sde_sample_freq,
         policy_kwargs=_policy_kwargs(cfg),
         tensorboard_log=None if tb_dir is None else str(tb_dir),
         seed=cfg.seed,
@@ -143,8 +256,10 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
 
 
 # ------------------------------------------------------------------ checkpoints
-_CKPT_RE = re.compile(r"^step_(\d{1,15})\.(zip|rng\.pt|json)$")
+_CKPT_RE = re.compile(r"^step_(\d{1,15})\.(zip|rng\.pt|buffer\.pkl|json)$")
 _CKPT_PARTS = (".zip", ".rng.pt")
+_BUFFER = ".buffer.pkl"
+"""The replay buffer of TD3 and SAC, a third part of their checkpoints."""
 
 
 def _digest(data: bytes) -> dict[str, Any]:
@@ -168,6 +283,10 @@ def save_checkpoint(
     buf = io.BytesIO()
     torch.save(aux, buf)
     parts[stem + ".rng.pt"] = buf.getvalue()
+    if hasattr(model, "save_replay_buffer"):  # TD3, SAC
+        buf = io.BytesIO()
+        model.save_replay_buffer(buf)
+        parts[stem + _BUFFER] = buf.getvalue()
     for name, data in parts.items():
         atomic_write_bytes(ckdir / name, data)
     manifest = {**meta, "env_steps": steps, "files": {n: _digest(d) for n, d in parts.items()}}
@@ -188,7 +307,8 @@ def _manifest_problem(ckdir: Path, steps: int) -> tuple[dict[str, Any] | None, s
     if not isinstance(meta, dict) or meta.get("env_steps") != steps:
         return None, "manifest of another step"
     files = meta.get("files")
-    for suffix in _CKPT_PARTS:
+    extra = (_BUFFER,) if isinstance(files, dict) and f"step_{steps}{_BUFFER}" in files else ()
+    for suffix in (*_CKPT_PARTS, *extra):
         name = f"step_{steps}{suffix}"
         try:
             data = (ckdir / name).read_bytes()
@@ -341,14 +461,14 @@ def train(
     resume: bool = False,
     quiet: bool = False,
 ) -> dict[str, Any]:
-    """Train PPO as configured into ``run_dir``; returns the final evaluation.
+    """Train the configured algorithm into ``run_dir``; returns the final evaluation.
 
     Everything that can be checked is checked before the folder is created or touched
     (the config, the environment it builds, the folder's owner, the checkpoint and the
     learning curve to resume); while it trains the process holds the folder's lock.
 
     Args:
-        cfg: the resolved experiment config (``algo == "ppo"``).
+        cfg: the resolved experiment config (``algo`` one of ``RL_ALGOS``).
         run_dir: run folder (created). With ``resume``, it must hold this run's config.
         argv: the command to record in command.txt (default ``sys.argv``).
         resume: continue from the newest complete checkpoint (or start over if there is
@@ -360,7 +480,7 @@ def train(
             ``resume``), a folder in use (``LockedError``, naming the holder's pid), or a
             learning curve that does not match the checkpoint.
     """
-    if cfg.algo != "ppo":
+    if cfg.algo not in RL_ALGOS:
         raise RunError(f"config algo is {cfg.algo!r}; use `creep baseline {cfg.algo}`")
     check_runnable(cfg)
     run = Path(run_dir)
@@ -374,7 +494,6 @@ def _train_locked(
     cfg: ExperimentConfig, run: Path, argv: Sequence[str] | None, resume: bool, quiet: bool
 ) -> dict[str, Any]:
     import torch
-    from stable_baselines3 import PPO
     from stable_baselines3.common.utils import set_random_seed
 
     if is_finished(run):
@@ -407,13 +526,16 @@ def _train_locked(
     venv.seed(cfg.seed)
     tb_dir = run / "tb" if cfg.log.tensorboard else None
     if ckpt is not None:
-        model = PPO.load(
+        model = algorithm_class(cfg.algo).load(
             str(ckpt),
             env=venv,
             device="cpu",
             tensorboard_log=None if tb_dir is None else str(tb_dir),
         )
         _restore(model, venv, ckpt, cfg.seed)
+        buffer = ckpt.with_suffix(_BUFFER)
+        if hasattr(model, "load_replay_buffer") and buffer.exists():
+            model.load_replay_buffer(str(buffer))
     else:
         model = build_model(cfg, venv, tb_dir)
     callback = _make_callback(cfg, run, log, state, quiet)
@@ -423,7 +545,7 @@ def _train_locked(
             total_timesteps=remaining,
             callback=callback,
             reset_num_timesteps=ckpt is None,
-            tb_log_name="PPO",
+            tb_log_name=cfg.algo.upper(),
         )
     buf = io.BytesIO()
     model.save(buf)

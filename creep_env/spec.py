@@ -29,6 +29,7 @@ from creep_env.geometry import LegGeometry
 __all__ = [
     "DEFAULT_SNAP_TOL",
     "ENCODING_NAMES",
+    "PHASE_ACTIONS",
     "REWARD_KINDS",
     "RewardKind",
     "SettingError",
@@ -43,11 +44,14 @@ __all__ = [
 
 _T = TypeVar("_T")
 
-RewardKind = Literal["longitudinal", "static"]
-REWARD_KINDS: tuple[str, ...] = ("longitudinal", "static")
+RewardKind = Literal["longitudinal", "longitudinal_continued", "static"]
+REWARD_KINDS: tuple[str, ...] = ("longitudinal", "longitudinal_continued", "static")
 """Values of ``reward=``: the margin the reward is made of."""
 ENCODING_NAMES: tuple[str, ...] = ("ordered", "raw")
 """Values of ``encoding=`` (``creep_env.envs.encodings.ENCODINGS`` holds the classes)."""
+PHASE_ACTIONS: tuple[str, ...] = ("clip", "wrap")
+"""Values of ``phase_actions=`` (raw encoding): phase actions outside ``[-1, 1]`` are
+clipped, or wrapped (period 2, one cycle)."""
 
 
 DEFAULT_SNAP_TOL = 1e-6
@@ -85,7 +89,7 @@ class TaskSpec:
         None, "LegGeometry \\| None", "foot workspaces; None: LegGeometry.default(n_legs)"
     )
     reward: RewardKind = _setting(  # noqa: RUF009  (a field() with docs)
-        "longitudinal", "str", 'margin: "longitudinal" (Def. 10), "static" (Def. 4)'
+        "longitudinal", "str", 'Def. 10; "longitudinal_continued"; "static" (Def. 4)'
     )
     margin_floor: float = _setting(-1.0, "float", "reward floor, strides (<= 0)")
     stride_length: float | None = _setting(
@@ -93,6 +97,9 @@ class TaskSpec:
     )
     snap_tol: float = _setting(
         DEFAULT_SNAP_TOL, "float", "raw encoding: snap tolerance, cycles (0: off)"
+    )
+    phase_actions: str = _setting(
+        "clip", "str", 'raw encoding: "clip" phases to the box, or "wrap" (mod 1)'
     )
     full_info: bool = _setting(
         True, "bool", "also the oracle's optima (sequence_optimum; optimum off Table I)"
@@ -290,6 +297,17 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
                 "stride_length", f"stride_length = {out['stride_length']} must be > 0"
             )
     out["snap_tol"] = check_snap_tol(spec.snap_tol)
+    if spec.phase_actions not in PHASE_ACTIONS:
+        raise SettingError(
+            "phase_actions",
+            f"phase_actions = {spec.phase_actions!r}; choose one of {', '.join(PHASE_ACTIONS)}",
+        )
+    if spec.phase_actions != "clip" and spec.encoding != "raw":
+        raise SettingError(
+            "phase_actions",
+            f"phase_actions = {spec.phase_actions!r} is for the raw encoding; the ordered one "
+            "has no phase actions (leave it 'clip')",
+        )
     geo = spec.geometry
     if geo is not None and not isinstance(geo, LegGeometry):
         raise SettingError("geometry", f"geometry must be a LegGeometry, got {type(geo).__name__}")

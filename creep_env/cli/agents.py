@@ -106,7 +106,9 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if not args.config:
             raise AgentsCommandError("--config FILE is required (or --resume DIR)")
         cfg = _load(args)
-        if cfg.algo != "ppo":
+        from agents.config import RL_ALGOS
+
+        if cfg.algo not in RL_ALGOS:
             raise AgentsCommandError(
                 f"{args.config} is a {cfg.algo} config: use `creep baseline {cfg.algo}`"
             )

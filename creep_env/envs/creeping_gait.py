@@ -95,13 +95,19 @@ class GaitTask:
         """Whether each step computes the static margin (a convex hull per phase end)."""
         self.encoding_name = spec.encoding
         self.encoding: Encoding = make_encoding(
-            spec.encoding, self.n_legs, self.geometry, snap_tol=spec.snap_tol
+            spec.encoding,
+            self.n_legs,
+            self.geometry,
+            snap_tol=spec.snap_tol,
+            phase_actions=spec.phase_actions,
         )
         self._crawl_form = _table_i_forms()["1423"]
         self.closed_form = self.eq38_fits(self.beta_high)
         """Quadruped whose workspaces hold an Eq. 38 crawl at every beta of the task: the
         optimum is Table I's ``beta - 3/4`` (no LP)."""
         self._static_reward = spec.reward == "static"
+        self._continued = spec.reward == "longitudinal_continued"
+        """Non-straddling gaits get ``creep_env.continuation``'s finite value, not -inf."""
         self._delta = self.encoding.delta
         self._evaluator = Evaluator(self.encoding.delta)
         self._ordered = (
@@ -292,7 +298,7 @@ class GaitTask:
                 optimum = None
             base = (
                 optimum * self.scale
-                if optimum is not None and self.reward_kind == "longitudinal"
+                if optimum is not None and self.reward_kind != "static"
                 else None
             )
             c = (beta, optimum, base, {})
@@ -312,6 +318,11 @@ class GaitTask:
         delta: list[float] | None = None,
     ) -> tuple[float, dict[str, Any]]:
         margin = m_static if self._static_reward and m_static is not None else m_long
+        if self._continued and margin == -math.inf:
+            from creep_env.continuation import min_longitudinal_margin_continued
+
+            d = self._delta if delta is None else delta
+            margin = min_longitudinal_margin_continued(GaitFormula(beta, gamma, d, phi))
         floor = self.margin_floor
         floored = not margin >= floor
         reward = (floor if floored else margin) * self.scale
@@ -435,7 +446,10 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     longitudinal margin over the cycle in strides (``reward="static"``: the static margin,
     Def. 4), ``L = stride_length`` (1 if None). A pattern that does not straddle the x
     axis (e.g. two feet of one side lifted) has margin ``-inf`` and is floored;
-    ``info["floored"]`` says so. No shaping.
+    ``info["floored"]`` says so. ``reward="longitudinal_continued"`` gives such a gait
+    the finite continuation of ``creep_env.continuation`` instead (Def. 10 wherever
+    that is finite; ``-g/2 < 0`` for an unsupported interval of length g); the info's
+    ``margin_longitudinal`` stays Def. 10's. No shaping.
 
     ## Starting State
 

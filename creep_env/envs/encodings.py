@@ -62,11 +62,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
-from creep_env.spec import DEFAULT_SNAP_TOL, check_n_legs, check_snap_tol
+from creep_env.spec import DEFAULT_SNAP_TOL, PHASE_ACTIONS, check_n_legs, check_snap_tol
 
 __all__ = [
     "DEFAULT_SNAP_TOL",
     "ENCODINGS",
+    "PHASE_WRAP_BOUND",
     "Encoding",
     "OrderedEncoding",
     "RawEncoding",
@@ -370,16 +371,72 @@ class OrderedEncoding(Encoding):
         return np.array(keys + weights + self._placement_action(gait), dtype=np.float32)
 
 
+PHASE_WRAP_BOUND = 999.0
+"""Raw encoding with ``phase_actions="wrap"``: bound of the phase actions (finite for SB3)."""
+
+
 class RawEncoding(Encoding):
-    """Phases of legs 2..n and placements, with touchdowns snapped to lift-offs."""
+    """Phases of legs 2..n and placements, with touchdowns snapped to lift-offs.
+
+    ``phase_actions="wrap"`` reads the phase components modulo the cycle instead of
+    clipping them: their action bounds are ``+-PHASE_WRAP_BOUND`` (999 periods of 2;
+    stable-baselines3 needs finite bounds) and ``phi_i = ((a_i + 1)/2) mod 1``, so an
+    action past ``[-1, 1]`` is a later (or earlier) phase, as on the circle, not
+    ``phi_i = 0`` (the clipped edges ``a = -1`` and ``a = +1`` both decode to 0). A
+    uniform draw from the box is still a uniform phase. The placements are clipped
+    either way.
+    """
 
     name = "raw"
 
     def __init__(
-        self, n_legs: int, geometry: LegGeometry, snap_tol: float = DEFAULT_SNAP_TOL
+        self,
+        n_legs: int,
+        geometry: LegGeometry,
+        snap_tol: float = DEFAULT_SNAP_TOL,
+        phase_actions: str = "clip",
     ) -> None:
         self.snap_tol = check_snap_tol(snap_tol)
+        if phase_actions not in PHASE_ACTIONS:
+            raise ValueError(
+                f"phase_actions = {phase_actions!r}; choose one of {', '.join(PHASE_ACTIONS)}"
+            )
+        self.phase_actions = phase_actions
         super().__init__(n_legs, geometry)
+        if phase_actions == "wrap":
+            k = n_legs - 1
+            low = np.array([-PHASE_WRAP_BOUND] * k + [-1.0] * n_legs, dtype=np.float32)
+            self.action_space = spaces.Box(low, -low, dtype=np.float32)
+
+    def clean(self, action: Any) -> list[float]:
+        """As ``Encoding.clean``; with ``phase_actions="wrap"`` the phases are wrapped
+        into ``[-1, 1)`` (period 2) instead of clipped."""
+        if self.phase_actions == "clip":
+            return super().clean(action)
+        try:
+            a = np.array(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must be an array of numbers, got {action!r}") from None
+        out: list[float] = self.clean_batch(a.reshape(1, -1) if a.ndim == 1 else a)[0].tolist()
+        return out
+
+    def clean_batch(self, actions: ArrayLike) -> FloatArray:
+        """As ``Encoding.clean_batch``, phases wrapped with ``phase_actions="wrap"``."""
+        if self.phase_actions == "clip":
+            return super().clean_batch(actions)
+        a = np.array(actions, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] != self.dim:
+            raise ValueError(
+                f"action must have shape ({self.dim},), got {np.shape(actions)} "
+                f"({self.name} encoding, {self.n_legs} legs)"
+            )
+        if not np.isfinite(a).all():
+            raise ValueError("actions have non-finite entries")
+        k = self.n_legs - 1
+        np.clip(a[:, :k], -PHASE_WRAP_BOUND, PHASE_WRAP_BOUND, out=a[:, :k])
+        a[:, :k] = np.mod(a[:, :k] + 1.0, 2.0) - 1.0
+        np.clip(a[:, k:], -1.0, 1.0, out=a[:, k:])
+        return a
 
     def _dim(self) -> int:
         return 2 * self.n_legs - 1
@@ -503,6 +560,7 @@ def make_encoding(
     geometry: LegGeometry | None = None,
     *,
     snap_tol: float = DEFAULT_SNAP_TOL,
+    phase_actions: str = "clip",
 ) -> Encoding:
     """The encoding called ``name`` ("ordered" or "raw") for ``n_legs`` legs.
 
@@ -511,13 +569,20 @@ def make_encoding(
         n_legs: number of legs (even, >= 4).
         geometry: foot workspaces; default ``LegGeometry.default(n_legs)``.
         snap_tol: raw encoding only: snap tolerance in cycles (see the module).
+        phase_actions: raw encoding only: "clip" the phase actions to the box, or
+            "wrap" them modulo the cycle (see ``RawEncoding``).
     """
     if name not in ENCODINGS:
         raise ValueError(f"unknown encoding {name!r}; choose one of {', '.join(ENCODINGS)}")
     check_n_legs(n_legs)
     geo = LegGeometry.default(n_legs) if geometry is None else geometry
     if name == "raw":
-        return RawEncoding(n_legs, geo, snap_tol)
+        return RawEncoding(n_legs, geo, snap_tol, phase_actions)
+    if phase_actions != "clip":
+        raise ValueError(
+            f"phase_actions = {phase_actions!r} is for the raw encoding; the ordered one "
+            "has no phase actions (leave it 'clip')"
+        )
     return OrderedEncoding(n_legs, geo)
 
 

@@ -62,6 +62,7 @@ from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
 from creep_env.batch import batch_min_longitudinal_margin
+from creep_env.continuation import continue_margins
 from creep_env.envs.creeping_gait import GaitTask
 from creep_env.envs.encodings import OrderedEncoding, sequence_legs_batch
 from creep_env.envs.fast_batch import OrderedBatchEvaluator
@@ -202,7 +203,8 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         beta_scalar = self._beta_scalar
         slow = task.reward_kind == "static" or self.full_info
         ordered = self._ordered
-        if ordered is not None and not slow:
+        continued = task.reward_kind == "longitudinal_continued"
+        if ordered is not None and not slow and not continued:
             m_long, seq_legs = ordered(actions, beta, beta_scalar)
         else:
             b, g, d, p = self.encoding.decode_batch(actions, beta)
@@ -216,6 +218,8 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             assert gaits is not None
             margin = np.array([min_static_margin(gait) for gait in gaits])
             final["margin_static"] = margin
+        elif continued:
+            margin = continue_margins(m_long, b, g, d, p)
         else:
             margin = m_long
         floored = ~(margin >= task.margin_floor)
@@ -226,7 +230,7 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         final["sequence_legs"] = seq_legs
         optimum = self._optima(beta, beta_scalar)
         final["optimum"] = optimum
-        if task.reward_kind == "longitudinal":
+        if task.reward_kind != "static":
             final["regret"] = optimum * task.scale - reward
         if gaits is not None and self.full_info:
             final["infos"] = [task.evaluate_gait(gait)[1] for gait in gaits]
