@@ -8,70 +8,94 @@ import math
 import numpy as np
 import pytest
 from hypothesis import given
-from numpy.typing import NDArray
-from test_margins import eq38, gaits, sampled_longitudinal
+from test_margins import eq38, gaits
 
 from creep_env.batch import batch_min_longitudinal_margin, gait_arrays
 from creep_env.continuation import (
+    HOLD_PENALTY,
     batch_min_longitudinal_margin_continued,
+    held_gait,
     min_longitudinal_margin_continued,
 )
 from creep_env.envs.creeping_gait import CreepingGaitEnv
+from creep_env.envs.encodings import make_encoding
 from creep_env.envs.vector import CreepingGaitVectorEnv
 from creep_env.gait import GaitFormula
-from creep_env.margins import min_longitudinal_margin, support_phases
-
-H = 1e-4  # sampling step, cycles
+from creep_env.margins import min_longitudinal_margin
 
 
 @given(gaits())
-def test_equals_def10_where_finite_and_negative_elsewhere(g: GaitFormula) -> None:
+def test_equals_def10_where_finite(g: GaitFormula) -> None:
     m = min_longitudinal_margin(g)
     c = min_longitudinal_margin_continued(g)
     assert math.isfinite(c)
     if math.isfinite(m):
         assert c == m
-    else:
-        assert c < 0.0  # never above a positive margin: the optimum cannot move
 
 
-@given(gaits(n_max=6))
-def test_against_dense_sampling(g: GaitFormula) -> None:
-    """Reference from samples alone: the least finite sampled margin, and minus half the
-    longest run of samples whose pattern does not straddle the axis."""
-    if min(ph.duration for ph in support_phases(g)) < 20 * H:
-        return  # a phase the grid cannot resolve
-    t = (np.arange(round(1 / H)) + 0.5) * H
-    s: NDArray[np.float64] = sampled_longitudinal(g, t)
-    bad = ~np.isfinite(s)
-    ref = float(s[~bad].min()) if (~bad).any() else math.inf
-    if bad.any():
-        if bad.all():
-            run = 1.0
-        else:
-            roll = np.roll(bad, -int(np.argmin(bad)))  # start on a straddling sample
-            runs, k = [], 0
-            for b in roll:
-                k = k + 1 if b else 0
-                runs.append(k)
-            run = max(runs) * H
-        ref = min(ref, -0.5 * run)
-    assert min_longitudinal_margin_continued(g) == pytest.approx(ref, abs=3 * H)
+@given(gaits())
+def test_held_gait_straddles_and_bounds_the_value(g: GaitFormula) -> None:
+    if math.isfinite(min_longitudinal_margin(g)):
+        return
+    held = held_gait(g)
+    c = min_longitudinal_margin_continued(g)
+    if held is None:  # no phase straddles the axis: nothing to hold
+        assert c == -1.0
+        return
+    h, total = held
+    assert total > 0.0
+    assert all(hb >= gb for hb, gb in zip(h.beta, g.beta, strict=True))
+    assert max(hb - gb for hb, gb in zip(h.beta, g.beta, strict=True)) <= total + 1e-12
+    assert h.phi == g.phi and h.gamma == g.gamma
+    m = min_longitudinal_margin(h)
+    if math.isfinite(m):  # the held gait is supported throughout ...
+        assert c == m - HOLD_PENALTY * total
+    else:  # ... unless a foot had to be held through its whole swing (capped)
+        assert any(hb == 1.0 - 4e-9 < gb + total for hb, gb in zip(h.beta, g.beta, strict=True))
+        assert c == -1.0
 
 
-def test_late_touchdown_at_the_optimum_costs_half_the_overlap() -> None:
+@pytest.mark.parametrize("beta", [0.8, 0.9, 0.95])
+def test_never_above_the_optimum(beta: float) -> None:
+    """Random raw gaits and gaits a little off Eq. 78 (both sides of its singular
+    instants): the continued margin stays at or below beta - 3/4, strictly below where
+    the gait loses support."""
+    enc = make_encoding("raw", 4)
+    rng = np.random.default_rng(7)
+    eq78 = enc.encode(eq38(beta, beta / 2))
+    acts = np.concatenate(
+        [
+            rng.uniform(-1, 1, (400, 7)),
+            eq78 + rng.normal(0, 1e-3, (400, 7)),
+            eq78 + rng.normal(0, 3e-2, (400, 7)),
+        ]
+    ).astype(np.float32)
+    n_lost = 0
+    for a in acts:
+        g = enc.decode(a, beta)
+        c = min_longitudinal_margin_continued(g)
+        assert c <= beta - 0.75 + 1e-12
+        if not math.isfinite(min_longitudinal_margin(g)):
+            n_lost += 1
+            assert c < beta - 0.75
+    assert n_lost > 100
+    best = min_longitudinal_margin_continued(enc.decode(eq78, beta))
+    assert best == pytest.approx(beta - 0.75, abs=1e-12)
+
+
+def test_continuous_at_the_singular_optimum() -> None:
     beta = 0.9
     base = eq38(beta, 0.5)
     assert min_longitudinal_margin_continued(base) == pytest.approx(beta - 0.75, abs=1e-12)
     values = []
-    for eps in (1e-4, 1e-3, 1e-2, 5e-2):
+    for eps in (1e-6, 1e-4, 1e-3, 1e-2, 5e-2):
         phi = list(base.phi)
         phi[2] = (phi[2] + eps) % 1.0  # leg 3 lands after leg 1 lifts: left side up
         g = GaitFormula(beta, base.gamma, base.delta, phi)
         assert min_longitudinal_margin(g) == -math.inf
         values.append(min_longitudinal_margin_continued(g))
-        assert values[-1] == pytest.approx(-eps / 2, abs=1e-12)
-    assert values == sorted(values, reverse=True)  # longer unsupported phase, lower value
+        assert beta - 0.75 - 3 * eps <= values[-1] < beta - 0.75
+    assert values == sorted(values, reverse=True)  # longer unsupported interval, lower value
 
 
 @given(gaits(n_min=4, n_max=6))
@@ -112,12 +136,12 @@ def test_env_reward_single_and_vector(beta: float) -> None:
             assert r == r0
         if info0["margin_longitudinal"] is None:
             n_cont += 1
-            assert -1.0 <= r < 0.0
+            assert -1.0 <= r < max(beta - 0.75, 0.0)
         assert vr[k] == pytest.approx(r, abs=1e-12)
     assert n_cont > 20  # the case is exercised
     m = vinfo["final_info"]["margin_longitudinal"]  # Def. 10, -inf kept
     assert np.isneginf(m).sum() == n_cont
-    assert np.all(vr[np.isneginf(m)] < 0.0)
+    assert np.all(vr[np.isneginf(m)] < max(beta - 0.75, 0.0))
 
 
 def test_unknown_reward_is_rejected() -> None:
