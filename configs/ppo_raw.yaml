@@ -1,27 +1,35 @@
-# Fixed-beta PPO, raw encoding (the gait formula: phases and placements), same settings
-# as ppo_ordered. The optimum is a knife edge here (results/README.md).
+# Fixed-beta PPO, raw encoding (the action is the gait formula: phases of legs 2-4 and
+# the four placements), with the two changes that let PPO climb toward the crawl
+# (results/README.md, "The raw encoding"): the continued margin as the reward (Def. 10
+# wherever it is finite; the held gait less 2 strides per cycle unsupported where it is
+# -inf) and the phases read modulo the cycle instead of clipped to the box edge, where
+# both edges decode to phase 0. Nothing in it comes from the known optimum.
+# The first experiment's settings are configs/ppo_raw_baseline.yaml.
 #   creep train --config configs/ppo_raw.yaml --seed 0 --set env.beta=0.85
 name: ppo_raw
 algo: ppo
 seed: 0
-total_steps: 81_920          # 320 rollouts of 64 envs x 4 steps
+total_steps: 299_008         # 1168 rollouts of 256 envs x 1 step (the goal's budget: 300k)
 env:
   beta: 0.9
   encoding: raw
+  kwargs:
+    reward: longitudinal_continued   # creep_env.continuation (docs/model.md)
+    phase_actions: wrap              # phi = ((a + 1)/2) mod 1, no clipping of phases
 ppo:
-  n_envs: 64
-  n_steps: 4                 # one-step episodes: a rollout is 256 independent bandit pulls
-  batch_size: 64
+  n_envs: 256
+  n_steps: 1                 # one-step episodes: a rollout is 256 independent bandit pulls
+  batch_size: 256            # one minibatch per epoch: 4x fewer updates than 64, same data
   n_epochs: 10
-  learning_rate: 3.0e-3      # large steps early (the sequence and gap weights saturate) ...
-  lr_schedule: linear        # ... and a mean that settles as the step size goes to 0
+  learning_rate: 3.0e-3
+  lr_schedule: linear
   gamma: 0.0                 # one-step episodes: the return is the reward
   gae_lambda: 0.0
-  normalize_advantage: true  # rewards are ~0.1 strides: normalised advantages set the scale
-  log_std_init: -0.5
+  normalize_advantage: true
+  log_std_init: -1.0         # std 0.37 in action units (0.18 of a cycle for a phase)
   target_kl: 0.02
   net_arch: [64, 64]
 log:
-  eval_every: 2048
-  checkpoint_every: 16384
-  tensorboard: true
+  eval_every: 8192
+  checkpoint_every: 65536
+  tensorboard: false
