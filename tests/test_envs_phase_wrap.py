@@ -40,8 +40,10 @@ def test_env_single_and_vector_agree_with_wrapped_phases() -> None:
     venv = CreepingGaitVectorEnv(64, beta=0.85, encoding="raw", phase_actions="wrap")
     venv.reset(seed=0)
     _, vr, *_ = venv.step(acts)
-    env.reset(seed=0)
-    rs = [env.step(a)[1] for a in acts]
+    rs = []
+    for a in acts:
+        env.reset(seed=0)
+        rs.append(env.step(a)[1])
     np.testing.assert_allclose(vr, rs, atol=1e-12)
 
 
