@@ -181,10 +181,11 @@ def test_grid_values_that_leave_out_are_refused(tmp_path: Path, grid: str) -> No
         f"out: {tmp_path / 'out'}\ngroups:\n  - config: tiny.yaml\n    grid: {grid}\n",
         "s.yaml",
     )
+    around = set(tmp_path.parent.iterdir())
     with pytest.raises(ConfigError, match="grid"):
         expand(load_sweep(s))
     assert not (tmp_path / "out").exists()
-    assert not any(p.name == "seed_0" for p in tmp_path.parent.rglob("seed_0"))
+    assert set(tmp_path.parent.iterdir()) == around  # nothing made beside tmp_path
 
 
 def test_grid_is_checked_before_any_run(tmp_path: Path) -> None:
