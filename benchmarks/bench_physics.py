@@ -4,8 +4,9 @@ Run ``python benchmarks/bench_physics.py`` (``--quick`` for a shorter run, ``--j
 for machine-readable output). Timings are the best of several repeats on whatever
 machine runs it; they are not part of the test suite. Measured:
 
-* one probe (Definition 3 experiment, 0.5 s of simulated gravity) on random (gait,
-  time) pairs, reusing one built model, and the cost of building a model;
+* one probe (Definition 3 experiment: 0.2 s of loading, then a hold of 0.5-5 s scaled
+  to the margin) on random (gait, time) pairs, reusing one built model, and the cost
+  of building a model;
 * a walking rollout of the optimal crawl (Eq. 78, beta = 0.9, 4 s per cycle):
   simulated seconds per wall-clock second (real-time factor);
 * one episode of ``creep_env/CreepingGaitMujoco-v0`` (one cycle walked);
@@ -121,7 +122,10 @@ def main() -> None:
     print(f"MuJoCo {out['mujoco']} on {out['machine']}")
     print("| measurement | value |")
     print("|---|---|")
-    print(f"| probe (Def. 3, 0.5 s simulated), per (gait, time) pair | {p['probe_ms']:.2f} ms |")
+    print(
+        "| probe (Def. 3: 0.2 s loading, hold scaled to the margin), per pair | "
+        f"{p['probe_ms']:.2f} ms |"
+    )
     print(f"| model build (MJCF -> MjModel) | {p['model_build_ms']:.2f} ms |")
     print(
         f"| walking rollout, crawl {w['cycles']:g} cycles x 4 s | "

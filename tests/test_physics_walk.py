@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 
+import numpy as np
 import pytest
 
 if importlib.util.find_spec("mujoco") is None:
@@ -92,3 +93,28 @@ def test_walk_is_deterministic_and_checks_arguments() -> None:
     assert a.distance_m == b.distance_m and a.min_margin_static == b.min_margin_static
     with pytest.raises(GaitError, match="cycles"):
         walk(eq78_gait(0.9), 0.0)
+
+
+def test_feet_hand_over_their_load_before_lift_off() -> None:
+    from creep_env.physics.trajectory import foot_motion
+    from creep_env.physics.walk import LOAD_SHIFT, foot_loads
+
+    gait = eq78_gait(0.9)
+    weight = 98.1
+    for t in (0.05, 0.2, 0.35, 0.45, 0.7, 0.85):
+        pos = foot_motion(gait, t, 0.4, 0.04, 4.0)[0]
+        loads = foot_loads(gait, t, pos[:, :2], weight)
+        assert np.all(loads >= 0.0)
+        assert loads.sum() == pytest.approx(weight)  # no moment about the COG, full weight
+        assert float(loads @ pos[:, 0]) == pytest.approx(0.0, abs=1e-9)
+        assert float(loads @ pos[:, 1]) == pytest.approx(0.0, abs=1e-9)
+        for leg in range(1, 5):
+            if not gait.in_stance(leg, t):
+                assert loads[leg - 1] == 0.0
+    # leg 4 lifts at t = 0.3: just before, it carries (almost) nothing; earlier, a share
+    before = foot_loads(
+        gait, 0.3 - 1e-6, foot_motion(gait, 0.3 - 1e-6, 0.4, 0.04)[0][:, :2], weight
+    )
+    earlier = 0.3 - 2 * LOAD_SHIFT
+    mid = foot_loads(gait, earlier, foot_motion(gait, earlier, 0.4, 0.04)[0][:, :2], weight)
+    assert before[3] < 1e-3 < mid[3]

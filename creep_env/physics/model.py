@@ -382,6 +382,7 @@ class Machine:
         feet: npt.NDArray[np.float64],
         velocity: npt.NDArray[np.float64] | None = None,
         acceleration: npt.NDArray[np.float64] | None = None,
+        loads: npt.NDArray[np.float64] | None = None,
     ) -> None:
         """Command every foot to ``feet`` (``(n, 3)``, body frame, see the class).
 
@@ -389,6 +390,8 @@ class Machine:
         are fed forward: each joint gets the force ``kv v + (armature + foot mass) a``
         besides its servo's ``kp (q* - q) - kv q'``, so a foot follows a moving target
         without lag (a servo alone trails a target moving at ``v`` by ``kv v / kp``).
+        ``loads`` (``(n,)``, newtons) push the feet down with their share of the
+        weight, so the servos carry it without deflecting.
         """
         n3 = 3 * self.n_legs
         self.data.ctrl[:n3] = self._joint_targets(np.asarray(feet, dtype=np.float64)).reshape(-1)
@@ -398,6 +401,8 @@ class Machine:
         if acceleration is not None:
             inertia = self.model.dof_armature[self._leg_dof.reshape(-1)] + self.spec.foot_mass
             ff += inertia * np.asarray(acceleration, dtype=np.float64).reshape(-1)
+        if loads is not None:
+            ff[2::3] -= np.asarray(loads, dtype=np.float64)
         self.data.ctrl[n3:] = ff
 
     @property

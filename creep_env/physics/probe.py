@@ -282,7 +282,7 @@ def _probe(
     done = 0
     try:
         while done < n_steps:
-            k = 1 if done < load_steps else min(_CHECK_EVERY, n_steps - done)
+            k = min(_CHECK_EVERY, n_steps - done)
             # the support force carries (1 - ramp) of the weight at the centre of mass
             ramp = min_jerk((done + k) / load_steps)[0] if load_steps else 1.0
             support[2] = weight * (1.0 - ramp)

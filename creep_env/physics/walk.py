@@ -2,24 +2,28 @@
 
 The body is free; only its feet carry it. At every time step each foot is
 commanded, in the body frame, to where the kinematic gait formula puts it
-(``trajectory.foot_targets``): a supporting foot moves backwards at one stride per
-cycle relative to the body (Eq. 2-3), so with the foot held on the floor by
-friction the body moves forward one stride per cycle; a swing foot is lifted,
-carried forward and placed at its next touchdown point. A cycle lasts
-``period_s`` seconds (several seconds: slow enough for the motion to be
-quasi-static, as the paper's stability analysis assumes).
+(``trajectory.foot_motion``, with the targets' velocities and accelerations fed
+forward): a supporting foot moves backwards at one stride per cycle relative to the
+body (Eq. 2-3), so with the foot held on the floor by friction the body moves
+forward one stride per cycle; a swing foot is lifted, carried forward and put down
+at rest on its next touchdown point, on time. Supporting feet carry their static
+share of the weight, handed over smoothly around touchdowns and lift-offs
+(``foot_loads``). A short swing shortens the time step (``SWING_STEPS``). The walk
+starts at speed (``Machine.launch``) at ``start_time(gait)``. A cycle lasts
+``period_s`` seconds.
 
-Measured along the way, every ``SAMPLE`` cycles: the body tilt, and the
-longitudinal and static margins of the support pattern formed by MuJoCo's
-foot-floor contacts around the machine's centre of mass (strides). The minimum
-margins skip the samples within ``EVENT_GUARD_S`` of a touchdown or lift-off of
-the gait formula: while a foot is being put down or lifted (a few milliseconds,
-and at the instants where a singular gait exchanges two feet) the pattern is in
-transition. Outside these windows the feet on the floor should be the formula's;
-``support_agreement`` reports how often they are (a tipping machine loses feet).
+Measured along the way, every ``SAMPLE`` cycles: the body tilt, the longitudinal and
+static margins of the measured support pattern (the feet on the floor) around the
+machine's centre of mass (strides), and the same margin around the centre of
+pressure of the contact forces (a dynamic criterion). The minima skip the samples
+within ``EVENT_GUARD`` cycles of a touchdown or lift-off of the gait formula (the
+pattern is in transition then) and within ``LAUNCH_GUARD`` of the start. Outside
+these windows the feet on the floor should be the formula's; ``support_agreement``
+reports how often they are.
 
-The machine has *tipped* when the body tilts by more than ``TILT_LIMIT_RAD``, or
-the body touches the floor.
+The machine has *tipped* when the body tilts by more than ``TILT_LIMIT_RAD``, or the
+body touches the floor; it is *stable* when it did not tip and the measured margin
+never went below zero.
 """
 
 from __future__ import annotations
@@ -29,20 +33,26 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+import numpy.typing as npt
+
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.margins import longitudinal_margin, static_margin
-from creep_env.physics.model import Machine, MachineSpec
+from creep_env.physics.model import GRAVITY_M_PER_S2, Machine, MachineSpec
 from creep_env.physics.probe import TILT_LIMIT_RAD
-from creep_env.physics.trajectory import foot_motion
+from creep_env.physics.trajectory import foot_motion, min_jerk
 
 __all__ = [
     "AFTER_TIP_S",
     "EVENT_GUARD",
+    "LAUNCH_GUARD",
+    "LOAD_SHIFT",
     "PERIOD_S",
     "SAMPLE",
     "SETTLE_S",
     "SWING_STEPS",
     "WalkResult",
+    "foot_loads",
     "start_time",
     "walk",
 ]
@@ -156,6 +166,52 @@ class WalkResult:
         }
 
 
+LAUNCH_GUARD = 0.02
+"""Samples this soon (cycles) after the launch are not measured: the sudden start
+rings the body for some 50 ms (the launch is in the middle of the longest interval
+without events, far from where the margins are smallest)."""
+
+LOAD_SHIFT = 0.01
+"""Cycles over which a foot takes its load after touchdown and sheds it before lift-off
+(the weights of ``foot_loads``): a foot released at full load rings the stiff body."""
+
+
+def foot_loads(
+    gait: GaitFormula, t: float, feet_xy: npt.NDArray[np.float64], weight: float
+) -> npt.NDArray[np.float64]:
+    """``(n,)`` vertical loads (N) for the feet at ``feet_xy`` (``(n, 2)``, metres from
+    the COG) at gait time ``t``: the least-norm loads, weighted by each supporting
+    foot's share ``w_i`` (0 for a swing foot, rising from 0 to 1 over ``LOAD_SHIFT``
+    after touchdown and falling back to 0 before lift-off), that carry ``weight``
+    without a moment about the COG (``f = W A^T (A W A^T)^-1 b``). A foot about to
+    lift has already handed its load to the others, as a quasi-static walker does;
+    never negative (clipped when the COG is outside the pattern)."""
+    n = gait.n_legs
+    w = np.zeros(n)
+    # never longer than a quarter of the shortest swing (a singular gait exchanges
+    # feet at one instant, and short swings leave little time)
+    shift = min([LOAD_SHIFT, *(0.25 * (1.0 - b) for b in gait.beta if b < 1.0)])
+    for i in range(n):
+        beta = gait.beta[i]
+        u = (t - gait.phi[i]) % 1.0
+        if beta >= 1.0:
+            w[i] = 1.0
+        elif u <= beta:
+            w[i] = max(1e-6, min_jerk(u / shift)[0] * min_jerk((beta - u) / shift)[0])
+    a = np.vstack([np.ones(n), feet_xy[:, 0], feet_xy[:, 1]]) * w
+    b = np.array([weight, 0.0, 0.0])
+    try:
+        lam = np.linalg.solve(a @ np.vstack([np.ones(n), feet_xy[:, 0], feet_xy[:, 1]]).T, b)
+    except np.linalg.LinAlgError:
+        return np.zeros(n)
+    loads = a.T @ lam
+    if np.any(loads < 0.0):
+        loads = np.clip(loads, 0.0, None)
+        total = float(loads.sum())
+        loads = loads * (weight / total) if total > 0.0 else loads
+    return np.asarray(loads, dtype=np.float64)
+
+
 def start_time(gait: GaitFormula) -> float:
     """Gait time (cycles, in [0, 1)) at which a walk starts: the middle of the longest
     interval without a touchdown or lift-off, so the machine is launched (and its
@@ -222,8 +278,11 @@ def _walk(
     wall0: float,
 ) -> WalkResult:
     lam, lift = machine.spec.stride_m, machine.spec.lift_height_m
+    weight = float(np.sum(machine.model.body_mass)) * GRAVITY_M_PER_S2
     t0 = start_time(gait)
-    machine.pose(foot_motion(gait, t0, lam, lift, period_s)[0])
+    pos0 = foot_motion(gait, t0, lam, lift, period_s)[0]
+    machine.pose(pos0)
+    machine.set_foot_targets(pos0, loads=foot_loads(gait, t0, pos0[:, :2], weight))
     settle_steps = round(SETTLE_S / dt)
     frame_every = max(1, round(frame_s / dt))
     for k in range(settle_steps):
@@ -256,7 +315,8 @@ def _walk(
     while k < n_steps and k * dt < stop_s:
         k += 1
         t = t0 + k * dt / period_s
-        machine.set_foot_targets(*foot_motion(gait, t, lam, lift, period_s))
+        pos, vel, acc = foot_motion(gait, t, lam, lift, period_s)
+        machine.set_foot_targets(pos, vel, acc, foot_loads(gait, t, pos[:, :2], weight))
         machine.step()
         if on_frame is not None and k % frame_every == 0:
             on_frame(machine, t)
@@ -267,7 +327,7 @@ def _walk(
         if tip_t is None:
             phase = t % 1.0
             near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
-            if near >= guard and t - t0 >= guard:  # the launch is an event too
+            if near >= guard and t - t0 >= LAUNCH_GUARD:  # the launch rings briefly
                 samples += 1
                 support = machine.support_points_strides()
                 matched += tuple(support) == gait.support(phase)
