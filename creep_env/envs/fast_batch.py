@@ -144,9 +144,21 @@ class OrderedBatchEvaluator:
             return self._general(actions, beta)
         buf = self._buffers(size)
         a = self.clean(actions, buf)
+        fallback = self._decode(a, beta, beta_scalar, buf)
+        margin = self._margins(beta, beta_scalar, buf)
+        seq = self._sequences(buf)
+        if fallback is not None:
+            self._fallback(actions, beta, fallback, margin, seq)
+        return margin, seq
+
+    def _decode(
+        self, a: FloatArray, beta: FloatArray, beta_scalar: float | None, buf: _Buffers
+    ) -> IntArray | None:
+        """``OrderedEncoding.decode_order`` row-wise: touchdown times ``buf.tt``, ranks
+        ``buf.cnt`` / ``buf.idx``, ``buf.phi`` and ``buf.gamma`` from the cleaned
+        actions ``a``; the rows to hand to the general path (or None)."""
         n = self.n
         m = n - 1
-        # ---- decode (OrderedEncoding.decode_order, row-wise)
         r = a[m:]
         r += 1.0
         r *= 0.5  # gap weights and placements (a + 1) / 2
@@ -213,7 +225,17 @@ class OrderedBatchEvaluator:
             gamma *= r[n:]
             np.add(self._lo, beta, out=buf.tmp)
             gamma += buf.tmp
-        # ---- evaluate (OrderedEvaluator.__call__, all phases at once)
+        return fallback
+
+    def _margins(self, beta: FloatArray, beta_scalar: float | None, buf: _Buffers) -> FloatArray:
+        """``OrderedEvaluator.__call__`` on the decoded rows, all swing phases at once."""
+        n = self.n
+        m = n - 1
+        tt = buf.tt
+        t = tt[1:n]
+        phi = buf.phi
+        gamma = buf.gamma
+        idx = buf.idx
         ll = buf.ll
         lift = ll[:m]
         if beta_scalar is not None:
@@ -256,17 +278,21 @@ class OrderedBatchEvaluator:
         front -= g
         rear = np.add(x[n - 2], x[n - 1], out=x[0])
         rear += g
-        margin = front.min(axis=0)
+        margin: FloatArray = front.min(axis=0)
         np.negative(rear.max(axis=0), out=sel)
         np.minimum(margin, sel, out=margin)
         margin *= 0.5
-        seq = np.empty((size, n), dtype=np.intp)
+        return margin
+
+    def _sequences(self, buf: _Buffers) -> IntArray:
+        """Leg numbers in touchdown order, ``(N, n)``, from the ranks ``buf.cnt``."""
+        n = self.n
+        idx = buf.idx
+        seq = np.empty((buf.size, n), dtype=np.intp)
         seq[:, 0] = 1
-        np.add(cnt, buf.seq_base, out=idx)
+        np.add(buf.cnt, buf.seq_base, out=idx)
         seq.ravel()[idx] = buf.seq_vals
-        if fallback is not None:
-            self._fallback(actions, beta, fallback, margin, seq)
-        return margin, seq
+        return seq
 
     def _general(self, actions: ArrayLike, beta: FloatArray) -> tuple[FloatArray, IntArray]:
         b, g, d, p = self.encoding.decode_batch(actions, beta)

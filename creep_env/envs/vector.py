@@ -199,6 +199,33 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
                 np.zeros(n, dtype=np.bool_),
                 self._reset_info(),
             )
+        reward, final = self._finish(actions, beta)
+        old_obs = beta.astype(np.float32)[:, None]
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            self._pending_reset = True
+            terminated = np.ones(n, dtype=np.bool_)
+            return old_obs, reward, terminated, np.zeros(n, dtype=np.bool_), final
+        self._beta = self._contexts(None)
+        info: dict[str, Any] = {
+            "beta": self._beta.copy(),
+            "final_obs": old_obs,
+            "_final_obs": np.ones(n, dtype=np.bool_),
+            "final_info": final,
+            "_final_info": np.ones(n, dtype=np.bool_),
+        }
+        return (
+            self._beta.astype(np.float32)[:, None],
+            reward,
+            np.ones(n, dtype=np.bool_),
+            np.zeros(n, dtype=np.bool_),
+            info,
+        )
+
+    def _finish(
+        self, actions: NDArray[np.float32], beta: FloatArray
+    ) -> tuple[FloatArray, dict[str, Any]]:
+        """Rewards and ``final_info`` of the N episodes ending with ``actions``."""
+        n = self.num_envs
         task = self.task
         beta_scalar = self._beta_scalar
         slow = task.reward_kind == "static" or self.full_info
@@ -236,26 +263,7 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             final["infos"] = [task.evaluate_gait(gait)[1] for gait in gaits]
         for key in list(final):
             final[f"_{key}"] = np.ones(n, dtype=np.bool_)
-        old_obs = beta.astype(np.float32)[:, None]
-        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            self._pending_reset = True
-            terminated = np.ones(n, dtype=np.bool_)
-            return old_obs, reward, terminated, np.zeros(n, dtype=np.bool_), final
-        self._beta = self._contexts(None)
-        info: dict[str, Any] = {
-            "beta": self._beta.copy(),
-            "final_obs": old_obs,
-            "_final_obs": np.ones(n, dtype=np.bool_),
-            "final_info": final,
-            "_final_info": np.ones(n, dtype=np.bool_),
-        }
-        return (
-            self._beta.astype(np.float32)[:, None],
-            reward,
-            np.ones(n, dtype=np.bool_),
-            np.zeros(n, dtype=np.bool_),
-            info,
-        )
+        return reward, final
 
     def _optima(self, beta: FloatArray, beta_scalar: float | None = None) -> FloatArray:
         task = self.task
