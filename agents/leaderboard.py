@@ -223,6 +223,13 @@ def markdown(summary: dict[str, Any], budgets: dict[str, int]) -> str:
             f"| {o['algo']} | {ids} | {o['n_runs']} | {o['iqm']:.3f} "
             f"[{o['ci95'][0]:.3f}, {o['ci95'][1]:.3f}] | {o['success_rate']:.0%} |"
         )
+    lines += [
+        "",
+        "Score 0 is the mean return of the uniform random policy, 1 the optimum "
+        "(`creep_env.score`); `random` is random *search* (the best of the budget's uniform "
+        "samples), `cma` CMA-ES. Success: the run's own criterion (one of the oracle's best "
+        "sequences with >= 99% of the optimal margin at every evaluation beta).",
+    ]
     if budgets:
         lines += ["", "Budgets (env steps per run, from the run configs): " + ", ".join(
             f"{a} {n:,}" for a, n in sorted(budgets.items())

@@ -32,3 +32,7 @@ $P -c "$G" | $C walk - --robot ant --cycles 1 --video results/physics/ant_crawl.
 # Walking step by step (issue 12; docs/walk.md): the optimum, baselines, free-gait
 # search, speed, PPO runs, figures
 sh results/walk/make.sh
+# The benchmark suite's leaderboard (issue 13; docs/benchmark.md): every algorithm and
+# baseline on every formula-based id, 5 seeds, one run at a time (resumable)
+$C sweep configs/benchmark/sweep.yaml --max-parallel 1
+$P -m agents.leaderboard runs/benchmark --out results/benchmark

@@ -76,3 +76,31 @@ def test_end_to_end_tables(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert (tmp_path / "out" / "leaderboard.png").stat().st_size > 1000
     assert "| `creep_env/CreepingGait-v0` | ppo | 5 |" in capsys.readouterr().out
     assert main([str(tmp_path / "nope"), "--out", str(tmp_path / "o")]) == 2
+
+
+def test_benchmark_sweep_covers_every_formula_id_and_algorithm(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """configs/benchmark/sweep.yaml: 5 seeds of every algorithm on every formula-based id
+    (the searches on the fixed-beta ones), each run on its id's configuration."""
+    from agents.config import config_to_dict, load_config
+    from agents.sweep import expand, load_sweep
+    from creep_env.envs import ENV_IDS, MUJOCO_ENV_ID
+
+    repo = Path(__file__).resolve().parents[1]
+    monkeypatch.chdir(repo)
+    specs = expand(load_sweep("configs/benchmark/sweep.yaml"))
+    seen: dict[tuple[str, str], set[int]] = {}
+    for spec in specs:
+        cfg = load_config(spec.config, {**dict(spec.overrides), "seed": spec.seed})
+        env_id = task_of(config_to_dict(cfg))
+        assert env_id is not None and cfg.name == f"{env_id.removeprefix('creep_env/')}.{cfg.algo}"
+        seen.setdefault((env_id, cfg.algo), set()).add(spec.seed)
+    for env_id in ENV_IDS:
+        if env_id == MUJOCO_ENV_ID:
+            continue
+        for algo in ("ppo", "a2c", "sac", "td3", "cma", "random"):
+            if algo in ("cma", "random") and env_id == CONTEXT_ENV_ID:
+                assert (env_id, algo) not in seen
+                continue
+            assert seen[(env_id, algo)] == set(range(5)), (env_id, algo)
