@@ -7,7 +7,7 @@ $P results/walk/optimum.py > results/walk/optimum.json
 $P results/walk/baselines.py > results/walk/baselines.json
 $P results/walk/search_free_gaits.py --evals 2000 --out results/walk/search_free_gaits.json
 $P benchmarks/bench_walk.py > results/walk/bench.txt
-for spec in "0.95 0" "0.85 0" "0.95 1"; do
+for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1"; do
   set -- $spec
   tag=b${1#0.}_s$2
   [ -f runs/walk/$tag/evaluation.json ] || \
