@@ -197,9 +197,8 @@ class EvalConfig:
 
     betas: list[float] | None = _f(  # noqa: RUF009  (a field() with docs)
         None,
-        "Duty factors to evaluate at (null: env.beta, or a 12-point grid over beta_range).",
-        gt=0.75,
-        lt=1.0,
+        "Duty factors to evaluate at (null: env.beta, or a 12-point grid over beta_range); "
+        "each in [1 - 1/n_legs, 1).",
         nonempty=True,
     )
     n_grid: int = _f(12, "Points of the default grid over beta_range.", ge=2)
@@ -470,6 +469,31 @@ def _check_env(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(f"{_where('env.kwargs', source)}: {exc}") from None
 
 
+def _check_eval_betas(cfg: ExperimentConfig, source: str) -> None:
+    """``eval.betas``: duty factors of ``TaskSpec`` (``check_beta``) at which creeping
+    gaits exist (at least ``1 - 1/n_legs``: the evaluation compares with the best one)."""
+    from creep_env.spec import SettingError, TaskSpec, check_beta
+
+    if cfg.eval.betas is None:
+        return
+    try:
+        spec = TaskSpec(n_legs=cfg.env.n_legs, encoding="raw", beta=0.5)
+    except SettingError as exc:
+        raise ConfigError(f"{_where('env.n_legs', source)}: {exc}") from None
+    path = _where("eval.betas", source)
+    for b in cfg.eval.betas:
+        try:
+            check_beta(spec, b, "eval.betas")
+        except SettingError as exc:
+            raise ConfigError(f"{path}: {exc}") from None
+        if b < spec.creeping_threshold:
+            raise ConfigError(
+                f"{path}: {b} is below the creeping threshold 1 - 1/n = "
+                f"{spec.creeping_threshold:g} of {spec.n_legs} legs (Eq. 35-37): the evaluation "
+                "compares with the best creeping gait"
+            )
+
+
 _NAME_RE = re.compile(r"^[A-Za-z0-9_+-][A-Za-z0-9_.+-]{0,99}$")
 """A config name: one path component that stays inside its parent (no '.', '..' or
 hidden names), at most 100 characters."""
@@ -483,6 +507,7 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
             "(use env.beta: null with a range)"
         )
     _check_env(cfg, source)
+    _check_eval_betas(cfg, source)
     rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
     if cfg.algo == "ppo" and rollout % cfg.ppo.batch_size:
         raise ConfigError(
@@ -714,8 +739,7 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
         task = getattr(env.unwrapped, "task", None)
         if task is not None:
             for b in cfg.eval_betas():
-                opt = task.optimum(b)
-                if opt is None or not opt > 0.0:
+                if not task.creeping_gait_exists(b):
                     raise ConfigError(
                         f"{_where('eval.betas', source)}: no creeping gait with a positive "
                         f"margin exists at beta = {b} for this environment"

@@ -95,6 +95,9 @@ def test_out_of_range_names_key_and_file(tmp_path: Path, text: str, key: str) ->
         ("env:\n  beta: 1.5\n", "env.beta", r"must be in \(0, 1\)"),
         ("env:\n  beta_range: [0.7, 0.9]\n", "env.beta_range", "creeping threshold"),
         ("env:\n  n_legs: 5\n", "env.n_legs", "even number"),
+        ("eval:\n  betas: [0.9, 1.0]\n", "eval.betas", r"must be in \(0, 1\)"),
+        ("eval:\n  betas: [0.7]\n", "eval.betas", "creeping threshold"),
+        ("env:\n  n_legs: 6\neval:\n  betas: [0.8]\n", "eval.betas", "threshold 1 - 1/n = 0.833"),
     ],
 )
 def test_env_settings_are_checked_by_the_env_spec(
@@ -179,3 +182,23 @@ def test_every_config_key_is_documented() -> None:
 
     missing = [k for k in keys(ExperimentConfig) if f"| `{k}` |" not in docs]
     assert not missing, f"docs/agents.md lacks rows for {missing}"
+
+
+def test_eval_betas_range_follows_the_number_of_legs() -> None:
+    # 0.8 is a creeping duty factor of a quadruped (> 3/4), not of a hexapod (< 5/6)
+    assert config_from_dict({"eval": {"betas": [0.8, 0.99]}}).eval.betas == [0.8, 0.99]
+    cfg = config_from_dict({"env": {"n_legs": 6}, "eval": {"betas": [0.84]}})
+    assert cfg.eval_betas() == [0.84]
+
+
+def test_creeping_gait_exists_agrees_with_the_optimum() -> None:
+    # check_runnable's cheap existence test (first positive sequence) = optimum > 0
+    pytest.importorskip("gymnasium")
+    from creep_env.envs.creeping_gait import GaitTask
+    from creep_env.spec import TaskSpec
+
+    for n, betas in ((4, (0.75, 0.8, 0.99)), (6, (0.8, 5 / 6, 0.84, 1.0))):
+        task = GaitTask(TaskSpec(n_legs=n, encoding="raw", beta=0.5))
+        for b in betas:
+            opt = task.optimum(b)
+            assert task.creeping_gait_exists(b) == (opt is not None and opt > 0.0), (n, b)

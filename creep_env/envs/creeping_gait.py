@@ -196,6 +196,23 @@ class GaitTask:
             value = res.margin if res.status == "optimal" else None
         return value
 
+    def creeping_gait_exists(self, beta: float) -> bool:
+        """Whether some regular creeping gait has a positive minimum longitudinal margin
+        at ``beta``: ``optimum(beta) > 0``, decided without ranking every sequence
+        (the oracle stops at the first sequence with a positive optimum; only where none
+        exists are all ``(n - 1)!`` solved)."""
+        if not self.creeping_threshold <= beta < 1.0:
+            return False
+        if (self.closed_form and beta <= self.beta_high) or self.eq38_fits(beta):
+            value = self.optimum(beta)
+            return value is not None and value > 0.0
+        from creep_env.enumeration import creeping_sequences
+
+        return any(
+            (m := self.sequence_optimum(s, beta)) is not None and m > 0.0
+            for s in creeping_sequences(self.n_legs)
+        )
+
     def sequence_optimum(self, sequence: str, beta: float) -> float | None:
         """Best margin of the footfall ``sequence`` at ``beta`` within this geometry
         (strides; the oracle's LP, cached). None where the sequence cannot creep."""
