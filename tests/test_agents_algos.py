@@ -51,7 +51,16 @@ def gaits(run: Path) -> list[dict]:  # type: ignore[type-arg]
 
 
 @pytest.mark.train
-@pytest.mark.parametrize("algo", ["a2c", "td3", "sac"])
+@pytest.mark.parametrize(
+    "algo",
+    # td3 in the default selection (off-policy: replay buffer, resume); a2c and sac,
+    # 13-17 s each, run with the slow tests (make test)
+    [
+        pytest.param("a2c", marks=pytest.mark.slow),
+        "td3",
+        pytest.param("sac", marks=pytest.mark.slow),
+    ],
+)
 def test_other_algorithms_train_evaluate_and_resume_exactly(tmp_path: Path, algo: str) -> None:
     cfg = config(tmp_path, algo)
     a, c = tmp_path / "a", tmp_path / "c"

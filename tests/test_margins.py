@@ -152,14 +152,14 @@ def check_dense(g: GaitFormula, exact: float, sampled: Array, h: float) -> None:
         assert low <= exact + h + 1e-12, (g, low, exact)
 
 
-@settings(max_examples=25 * EXAMPLES)
+@settings(max_examples=10 * EXAMPLES)  # test_dense_sampling_sweep (slow): 4000 more
 @given(gaits())
 def test_longitudinal_against_dense_sampling(g: GaitFormula) -> None:
     h = H / 4
     check_dense(g, min_longitudinal_margin(g), sampled_longitudinal(g, grid(h)), h)
 
 
-@settings(max_examples=10 * EXAMPLES)
+@settings(max_examples=5 * EXAMPLES)
 @given(gaits(n_max=6))
 def test_static_against_dense_sampling(g: GaitFormula) -> None:
     check_dense(g, min_static_margin(g), sampled_static(g, grid(H)), H)
