@@ -149,15 +149,15 @@ def batch_min_longitudinal_margin(
 
 
 # ------------------------------------------------------------ static margin
-def _static_chunk(
-    bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
-) -> tuple[FloatArray, BoolArray]:
-    """Minimum static margin of a chunk in column layout ``(n, c)`` from the 2n critical
-    instants, and the rows where that is exact (no nearly coincident events)."""
-    n = gt.shape[0]
+def _static_instants(
+    bt: FloatArray, pt: FloatArray, tol: float
+) -> tuple[FloatArray, BoolArray, BoolArray]:
+    """``(u, ok, full)`` of a chunk in column layout: ``u[e, j]`` the time since leg j's
+    touchdown at critical instant e (n touchdowns, then n lift-offs; ``(2n, n, c)``),
+    ``ok`` the rows without nearly coincident events, ``full`` where ``beta = 1``."""
+    n = pt.shape[0]
     guard = 4.0 * tol + 1e-12
     eye = np.eye(n, dtype=bool)
-    # u[e, j]: time since leg j's touchdown at event e (n touchdowns, then n lift-offs).
     dij = pt[:, None, :] - pt[None, :, :]
     dij -= np.floor(dij)
     lift = pt + bt
@@ -171,20 +171,19 @@ def _static_chunk(
     near = np.minimum(np.minimum(u, 1.0 - u), np.minimum(s, 1.0 - s))
     near[np.concatenate([eye, eye])] = 1.0
     ok: BoolArray = near.min(axis=(0, 1)) > guard
-    full = bt == 1.0
+    full: BoolArray = bt == 1.0
     own = bt < 1.0 - guard
     if tol >= 1e-15:
         own |= full
     ok &= np.all(own, axis=0)
-    # A leg's own events: just before its touchdown it is at u = 1 (down iff beta = 1),
-    # just after its lift-off it is up, or at u = 0 if beta = 1.
-    u[:n][eye] = 1.0
-    u[n:][eye] = np.where(full, 0.0, 2.0)
-    x = gt[None, :, :] - u  # (2n, n, c)
-    pen = np.where(u <= bt[None, :, :], 0.0, -np.inf)
-    y = np.broadcast_to(dt[None, :, :], x.shape)
-    # Def. 4 as min over unit theta of max over feet of p . theta (the support function);
-    # its minimum lies on a pair normal or opposite a foot, so those directions suffice.
+    return u, ok, full
+
+
+def _support_min(x: FloatArray, y: FloatArray, pen: FloatArray) -> FloatArray:
+    """Def. 4 per row: min over the instants and unit directions theta of the max over
+    the feet down (``pen`` 0; -inf in the air) of ``p . theta`` (the support function);
+    its minimum lies on a pair normal or opposite a foot, so those directions suffice."""
+    n = x.shape[1]
     i, k = np.triu_indices(n, 1)
     nx = y[:, i] - y[:, k]
     ny = x[:, k] - x[:, i]
@@ -213,7 +212,25 @@ def _static_chunk(
         tmp += pen[:, j : j + 1]
         np.maximum(best, tmp, out=best)
     value: FloatArray = best.min(axis=(0, 1))
-    return value, ok
+    return value
+
+
+def _static_chunk(
+    bt: FloatArray, gt: FloatArray, dt: FloatArray, pt: FloatArray, tol: float
+) -> tuple[FloatArray, BoolArray]:
+    """Minimum static margin of a chunk in column layout ``(n, c)`` from the 2n critical
+    instants, and the rows where that is exact (no nearly coincident events)."""
+    n = gt.shape[0]
+    eye = np.eye(n, dtype=bool)
+    u, ok, full = _static_instants(bt, pt, tol)
+    # A leg's own events: just before its touchdown it is at u = 1 (down iff beta = 1),
+    # just after its lift-off it is up, or at u = 0 if beta = 1.
+    u[:n][eye] = 1.0
+    u[n:][eye] = np.where(full, 0.0, 2.0)
+    x = gt[None, :, :] - u  # (2n, n, c)
+    pen = np.where(u <= bt[None, :, :], 0.0, -np.inf)
+    y = np.broadcast_to(dt[None, :, :], x.shape)
+    return _support_min(x, y, pen), ok
 
 
 def batch_min_static_margin(
