@@ -15,16 +15,20 @@ groups:
   # fixed-beta PPO, ordered encoding (the tuned quadruped settings, 983,040 env steps)
   - config: configs/ppo_hexapod.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
-    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    seeds: [0, 1, 2]
   # search baselines, same environment and budget
   - config: configs/cma.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
     set: {name: cma_hexapod, env.n_legs: 6, total_steps: 983_040, log.eval_every: 16384, eval.figure: false}
-    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    seeds: [0]
+  - config: configs/cma.yaml
+    grid: {env.beta: [0.85]}
+    set: {name: cma_hexapod, env.n_legs: 6, total_steps: 983_040, log.eval_every: 16384, eval.figure: false}
+    seeds: [1]
   - config: configs/random.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
     set: {name: random_hexapod, env.n_legs: 6, total_steps: 983_040, log.eval_every: 16384, eval.figure: false}
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # one contextual policy over [5/6 + 0.01, 0.98]
   - config: configs/ppo_hexapod_contextual.yaml
     seeds: [0]

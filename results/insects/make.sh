@@ -1,10 +1,25 @@
 #!/bin/sh
 # Regenerates results/insects/ (run from the repository root, after `make test` or
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
-# octopod.md), the corners of the ordered encoding (corners.md), pasted into README.md.
+# octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweep
+# (runs/insects/, gitignored; finished runs are skipped, so this resumes), its
+# comparisons and gait figures, all pasted into README.md.
 set -e
+C=.venv/bin/creep
+I=runs/insects
 R=results/insects
-.venv/bin/creep table --legs 8 --top 20 > $R/octopod_table.txt
+$C table --legs 8 --top 20 > $R/octopod_table.txt
 .venv/bin/python $R/octopod.py > $R/octopod.md
 .venv/bin/python $R/corners.py > $R/corners.md
+$C sweep configs/sweep_insects.yaml --max-parallel 1
+$C compare $I/ppo_hexapod $I/ppo_hexapod_raw $I/cma_hexapod $I/random_hexapod \
+  $I/oracle_hexapod/beta=0.85 $I/oracle_hexapod/beta=0.9 $I/oracle_hexapod/beta=0.95 \
+  --out $R/hexapod_fixed_beta > /dev/null
+$C compare $I/ppo_hexapod_contextual $I/oracle_hexapod/default --out $R/hexapod_contextual > /dev/null
+$C compare $I/ppo_octopod $I/oracle_octopod --out $R/octopod_ppo > /dev/null
+$C evaluate $I/ppo_hexapod/beta=0.9/seed_0 --out $R/gait_hexapod > /dev/null
+$C evaluate $I/ppo_hexapod_contextual/default/seed_0 --beta 0.85 0.9 0.95 \
+  --out $R/gait_hexapod_contextual > /dev/null
+.venv/bin/python $R/policy_keys.py $I/ppo_hexapod/*/seed_* $I/ppo_hexapod_contextual/*/seed_* \
+  $I/ppo_octopod/*/seed_* > $R/policy_keys.md
 .venv/bin/python $R/paste.py
