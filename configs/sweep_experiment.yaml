@@ -27,7 +27,7 @@ groups:
   - config: configs/cma.yaml
     grid: {env.beta: [0.80, 0.85, 0.90, 0.95], env.encoding: [ordered, raw]}
     set: {eval.figure: false}
-  - config: configs/ppo_raw.yaml
+  - config: configs/ppo_raw_baseline.yaml
     grid: {env.beta: [0.80, 0.85, 0.90, 0.95]}
   # controls: stable-baselines3's default PPO settings; the best settings with log_std 0,
   # and without target_kl

@@ -9,7 +9,7 @@ E=runs/experiment
 $C sweep configs/sweep_experiment.yaml --max-parallel 2
 $C compare $E --out results/experiment
 $C compare $E/ppo_ordered/beta=0.8 $E/ppo_ordered/beta=0.85 $E/ppo_ordered/beta=0.9 \
-  $E/ppo_ordered/beta=0.95 $E/ppo_raw $E/random $E/cma $E/oracle/beta=0.8 \
+  $E/ppo_ordered/beta=0.95 $E/ppo_raw_baseline $E/random $E/cma $E/oracle/beta=0.8 \
   $E/oracle/beta=0.85 $E/oracle/beta=0.9 $E/oracle/beta=0.95 --out results/fixed_beta
 $C compare $E/ppo_contextual $E/oracle/default --out results/contextual
 $C compare $E/ppo_ordered $E/ppo_ordered_sb3_defaults --out results/ablations
@@ -36,3 +36,5 @@ sh results/walk/make.sh
 # baseline on every formula-based id, 5 seeds, one run at a time (resumable)
 $C sweep configs/benchmark/sweep.yaml --max-parallel 1
 $P -m agents.leaderboard runs/benchmark --out results/benchmark
+# Rediscovery from the raw gait formula (issue 11; results/README.md, "The raw encoding")
+sh results/raw/make.sh

@@ -67,6 +67,7 @@ def main() -> None:
     rng = np.random.default_rng(SEED)
     out = sys.stdout
     out.write("# How much each encoding gives away\n\n")
+    out.write("`.venv/bin/python results/raw/census.py > results/raw/census.md`\n\n")
     out.write(
         f"Uniform random actions in the box, {N:,} per row (seed {SEED}), decoded by the "
         "environment's encoder and evaluated exactly; `best` is the best of the N as a "
@@ -97,7 +98,7 @@ def main() -> None:
             opt = beta - 0.75
             hit = crawl & (m >= 0.99 * opt)
             exact = np.abs(m - opt) <= 1e-12
-            gaps = ""
+            gaps = "-"
             if enc == "ordered":
                 w = sorted({tuple(int(x) for x in row[dim - 8 : dim - 4]) for row in grid[hit]})
                 gaps = ", ".join(str(x) for x in w) or "-"

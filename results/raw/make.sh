@@ -1,0 +1,13 @@
+#!/bin/sh
+# Issue 11, rediscovery from the raw gait formula (results/README.md, "The raw
+# encoding"). Run from the repository root (results/make.sh calls it). Finished runs in
+# runs/raw/ (gitignored) are skipped, so this resumes.
+set -e
+C=.venv/bin/creep
+P=.venv/bin/python
+R=runs/raw
+$C sweep configs/sweep_raw.yaml --max-parallel 2
+$C compare $R --out results/raw
+$P results/raw/figures.py
+$P results/raw/census.py > results/raw/census.md
+$C evaluate $R/ppo_raw/beta=0.9/seed_0 --out results/raw/gait
