@@ -192,11 +192,18 @@ class OrderedBatchEvaluator:
             tt[k] += tt[k - 1]
         if t[m - 1].max() >= 1.0:  # t is non-decreasing: the last row is the largest
             np.minimum(t, _BELOW_ONE, out=t)
+        self._ranks(a[:m], t, buf)
+        self._placements(r[n:], beta, beta_scalar, buf)
+        return fallback
+
+    def _ranks(self, keys: FloatArray, t: FloatArray, buf: _Buffers) -> None:
+        """Touchdown ranks ``buf.cnt`` / ``buf.idx`` of legs 2..n from their keys (ties to
+        the lower leg, as the stable sort) and ``buf.phi``: the times ``t`` gathered by rank."""
+        m = self.n - 1
         # ranks: cnt[i] = number of legs 2..n (other than leg i + 2) touching down before it
         cnt = buf.cnt
         cmp = buf.cmp
         cmp8 = buf.cmp8
-        keys = a[:m]
         for i in range(m):
             cnt[i].fill(m - 1 - i)
         for i in range(m):
@@ -209,6 +216,12 @@ class OrderedBatchEvaluator:
         idx += buf.col
         phi = buf.phi  # phi of legs 2..n
         np.take(t.ravel(), idx, out=phi, mode="clip")  # 'clip': unbuffered (idx is valid)
+
+    def _placements(
+        self, r: FloatArray, beta: FloatArray, beta_scalar: float | None, buf: _Buffers
+    ) -> None:
+        """``buf.gamma``: the placements ``(lo + beta) + (span - beta) * r`` of the scalar
+        decoder, from the rescaled placement actions ``r = (a + 1) / 2``."""
         gamma = buf.gamma
         if beta_scalar is not None:
             c = self._beta_consts
@@ -218,14 +231,13 @@ class OrderedBatchEvaluator:
                     self._lo + beta_scalar,
                     self._span - beta_scalar,
                 )
-            np.multiply(c[2], r[n:], out=gamma)
+            np.multiply(c[2], r, out=gamma)
             gamma += c[1]
         else:  # (lo + beta) + (span - beta) * r, as the scalar decoder
             np.subtract(self._span, beta, out=gamma)
-            gamma *= r[n:]
+            gamma *= r
             np.add(self._lo, beta, out=buf.tmp)
             gamma += buf.tmp
-        return fallback
 
     def _margins(self, beta: FloatArray, beta_scalar: float | None, buf: _Buffers) -> FloatArray:
         """``OrderedEvaluator.__call__`` on the decoded rows, all swing phases at once."""
