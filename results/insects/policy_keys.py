@@ -36,7 +36,9 @@ def main(paths: list[str]) -> None:
         beta = cfg.eval_betas()[0]
         model = PPO.load(str(run / "model.zip"), device="cpu")
         obs = torch.tensor([[beta]], dtype=torch.float32)
-        mean = model.policy.get_distribution(obs).distribution.mean.detach().numpy()[0]
+        dist = model.policy.get_distribution(obs).distribution
+        assert not isinstance(dist, list), "an ordered-encoding policy has one Gaussian"
+        mean = dist.mean.detach().numpy()[0]
         n = cfg.env.n_legs
         keys = mean[: n - 1]
         task = make_task(cfg)
