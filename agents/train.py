@@ -143,6 +143,26 @@ def algorithm_class(algo: str) -> Any:
     return getattr(sb3, algo.upper())
 
 
+def _on_policy_kwargs(cfg: ExperimentConfig, tb_dir: Path | None) -> dict[str, Any]:
+    """The keyword arguments PPO and A2C take alike from the ``ppo`` section."""
+    p = cfg.ppo
+    return {
+        "gamma": p.gamma,
+        "gae_lambda": p.gae_lambda,
+        "ent_coef": p.ent_coef,
+        "vf_coef": p.vf_coef,
+        "max_grad_norm": p.max_grad_norm,
+        "normalize_advantage": p.normalize_advantage,
+        "use_sde": p.use_sde,
+        "sde_sample_freq": p.sde_sample_freq,
+        "policy_kwargs": _policy_kwargs(cfg),
+        "tensorboard_log": None if tb_dir is None else str(tb_dir),
+        "seed": cfg.seed,
+        "device": "cpu",
+        "verbose": 0,
+    }
+
+
 def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     """A2C from the ``ppo`` section (the settings the two share)."""
     from stable_baselines3 import A2C
@@ -153,19 +173,7 @@ def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
         venv,
         learning_rate=_schedule(p.learning_rate, p.lr_schedule),
         n_steps=p.n_steps,
-        gamma=p.gamma,
-        gae_lambda=p.gae_lambda,
-        ent_coef=p.ent_coef,
-        vf_coef=p.vf_coef,
-        max_grad_norm=p.max_grad_norm,
-        normalize_advantage=p.normalize_advantage,
-        use_sde=p.use_sde,
-        sde_sample_freq=p.sde_sample_freq,
-        policy_kwargs=_policy_kwargs(cfg),
-        tensorboard_log=None if tb_dir is None else str(tb_dir),
-        seed=cfg.seed,
-        device="cpu",
-        verbose=0,
+        **_on_policy_kwargs(cfg, tb_dir),
     )
 
 
@@ -220,38 +228,22 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     """The configured algorithm on ``venv`` (seeded with ``cfg.seed``): PPO or A2C from
     ``cfg.ppo``, TD3 or SAC from ``cfg.offpolicy``."""
     from stable_baselines3 import PPO
-    from stable_baselines3.common.utils import LinearSchedule
 
     if cfg.algo == "a2c":
         return _build_a2c(cfg, venv, tb_dir)
     if cfg.algo in OFF_POLICY_ALGOS:
         return _build_off_policy(cfg, venv, tb_dir)
     p = cfg.ppo
-    lr: Any = p.learning_rate
-    if p.lr_schedule == "linear":
-        lr = LinearSchedule(p.learning_rate, 0.0, 1.0)
     return PPO(
         "MlpPolicy",
         venv,
-        learning_rate=lr,
+        learning_rate=_schedule(p.learning_rate, p.lr_schedule),
         n_steps=p.n_steps,
         batch_size=p.batch_size,
         n_epochs=p.n_epochs,
-        gamma=p.gamma,
-        gae_lambda=p.gae_lambda,
         clip_range=p.clip_range,
-        normalize_advantage=p.normalize_advantage,
-        ent_coef=p.ent_coef,
-        vf_coef=p.vf_coef,
-        max_grad_norm=p.max_grad_norm,
         target_kl=p.target_kl,
-        use_sde=p.use_sde,
-        sde_sample_freq=p.sde_sample_freq,
-        policy_kwargs=_policy_kwargs(cfg),
-        tensorboard_log=None if tb_dir is None else str(tb_dir),
-        seed=cfg.seed,
-        device="cpu",
-        verbose=0,
+        **_on_policy_kwargs(cfg, tb_dir),
     )
 
 
