@@ -44,11 +44,9 @@ def _actions(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
     return np.clip(1.0 + 0.3 * rng.normal(size=shape), -1.0, 1.0).astype(np.float32)
 
 
-def walk_step_fn(beta: float) -> Callable[[], None]:
-    """One step of the walking env through ``gym.make`` (resets when the episode ends)."""
-    env = gym.make(WALK_ENV_ID, beta=beta)
+def _step_fn(env: gym.Env[Any, Any], acts: list[Any]) -> Callable[[], None]:
+    """One step of ``env`` per call, cycling through the 256 ``acts`` (resets when done)."""
     env.reset(seed=0)
-    acts = list(_actions(np.random.default_rng(0), (256, 2)))
     it = iter(range(10**12))
 
     def step() -> None:
@@ -57,21 +55,18 @@ def walk_step_fn(beta: float) -> Callable[[], None]:
             env.reset()
 
     return step
+
+
+def walk_step_fn(beta: float) -> Callable[[], None]:
+    """One step of the walking env through ``gym.make`` (resets when the episode ends)."""
+    env = gym.make(WALK_ENV_ID, beta=beta)
+    return _step_fn(env, list(_actions(np.random.default_rng(0), (256, 2))))
 
 
 def cartpole_step_fn() -> Callable[[], None]:
     """One ``CartPole-v1`` step through ``gym.make`` (resets when done)."""
     env = gym.make("CartPole-v1")
-    env.reset(seed=0)
-    acts = np.random.default_rng(0).integers(0, 2, 256).tolist()
-    it = iter(range(10**12))
-
-    def step() -> None:
-        _, _, terminated, truncated, _ = env.step(acts[next(it) % 256])
-        if terminated or truncated:
-            env.reset()
-
-    return step
+    return _step_fn(env, np.random.default_rng(0).integers(0, 2, 256).tolist())
 
 
 def vector_fn(mode: str, num_envs: int, steps: int, beta: float) -> Callable[[], None]:
