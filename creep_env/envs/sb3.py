@@ -38,86 +38,26 @@ def _opt(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-class CreepingGaitSB3VecEnv(VecEnv):
-    """SB3 ``VecEnv`` running ``CreepingGaitVectorEnv`` (see the module docstring).
+class BatchVecEnv(VecEnv):
+    """What the SB3 adapters of this package share: the wrapped native vector env
+    ``self.venv`` (set by the subclass before ``VecEnv.__init__``), the stored actions,
+    and the per-index methods. Sub-environments are rows of one batch, so attributes and
+    methods are the batch's, once per requested index."""
 
-    Args:
-        venv: a native vector environment to wrap; or None to build one from
-            ``num_envs`` and ``env_kwargs`` (the single environment's keywords).
-        num_envs: number of sub-environments when ``venv`` is None.
-        **env_kwargs: keywords of ``CreepingGaitVectorEnv``.
-    """
-
-    def __init__(
-        self,
-        venv: CreepingGaitVectorEnv | None = None,
-        *,
-        num_envs: int = 8,
-        **env_kwargs: Any,
-    ) -> None:
-        if venv is None:
-            venv = CreepingGaitVectorEnv(num_envs, **env_kwargs)
-        elif env_kwargs:
-            raise ValueError("pass either venv or keywords to build one, not both")
-        if not isinstance(venv, CreepingGaitVectorEnv):
-            raise ValueError(f"venv must be a CreepingGaitVectorEnv, got {type(venv).__name__}")
-        if venv.autoreset_mode != gym.vector.AutoresetMode.SAME_STEP:
-            raise ValueError("the SB3 adapter needs a vector env with autoreset_mode SAME_STEP")
-        self.venv = venv
-        self.actions: NDArray[np.float32] | None = None
-        super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
-
-    def reset(self) -> NDArray[np.float32]:
-        """Reset all sub-environments (with the seed / options set before, once)."""
-        seed = self._seeds[0]
-        options = self._options[0] or None
-        obs, info = self.venv.reset(seed=seed, options=options)
-        self.reset_infos = [{"beta": float(b)} for b in info["beta"]]
-        self._reset_seeds()
-        self._reset_options()
-        return obs
+    venv: Any
+    actions: NDArray[np.float32] | None
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store the actions for ``step_wait``."""
         self.actions = actions
 
-    def step_wait(self) -> VecEnvStepReturn:
-        """One step of every sub-environment (each ends its episode and restarts)."""
+    def _pop_actions(self) -> NDArray[np.float32]:
+        """The actions stored by ``step_async`` (cleared; an error if there are none)."""
         if self.actions is None:
             raise RuntimeError("step_async() must come before step_wait()")
-        obs, rewards, terminated, truncated, info = self.venv.step(self.actions)
-        self.actions = None
-        final = info["final_info"]
-        final_obs = info["final_obs"]
-        seq_legs = final["sequence_legs"].tolist()
-        margin = final["margin_longitudinal"].tolist()
-        floored = final["floored"].tolist()
-        optimum = final["optimum"].tolist()
-        regret = final["regret"].tolist() if "regret" in final else [math.nan] * self.num_envs
-        details = final.get("infos")
-        infos: list[dict[str, Any]] = []
-        for k in range(self.num_envs):
-            d: dict[str, Any] = {} if details is None else dict(details[k])
-            d.update(
-                terminal_observation=final_obs[k].copy(),
-                **{"TimeLimit.truncated": bool(truncated[k] and not terminated[k])},
-                beta=float(final["beta"][k]),
-                margin_longitudinal=_opt(margin[k]),
-                floored=floored[k],
-                sequence=sequence_string(seq_legs[k]),
-                optimum=_opt(optimum[k]),
-                regret=_opt(regret[k]),
-            )
-            infos.append(d)
-        self.reset_infos = [{"beta": float(b)} for b in info["beta"]]
-        dones = terminated | truncated
-        return obs, rewards.astype(np.float32), dones, infos
+        actions, self.actions = self.actions, None
+        return actions
 
-    def close(self) -> None:
-        """Close the vector environment."""
-        self.venv.close()
-
-    # Sub-environments are rows of one batch: attributes are the batch's.
     def _indices(self, indices: VecEnvIndices) -> list[int]:
         if indices is None:
             return list(range(self.num_envs))
@@ -156,3 +96,78 @@ class CreepingGaitSB3VecEnv(VecEnv):
     def get_images(self) -> Sequence[NDArray[np.uint8] | None]:
         """No rendering in the batch: use the single environment."""
         return [None for _ in range(self.num_envs)]
+
+
+class CreepingGaitSB3VecEnv(BatchVecEnv):
+    """SB3 ``VecEnv`` running ``CreepingGaitVectorEnv`` (see the module docstring).
+
+    Args:
+        venv: a native vector environment to wrap; or None to build one from
+            ``num_envs`` and ``env_kwargs`` (the single environment's keywords).
+        num_envs: number of sub-environments when ``venv`` is None.
+        **env_kwargs: keywords of ``CreepingGaitVectorEnv``.
+    """
+
+    venv: CreepingGaitVectorEnv
+
+    def __init__(
+        self,
+        venv: CreepingGaitVectorEnv | None = None,
+        *,
+        num_envs: int = 8,
+        **env_kwargs: Any,
+    ) -> None:
+        if venv is None:
+            venv = CreepingGaitVectorEnv(num_envs, **env_kwargs)
+        elif env_kwargs:
+            raise ValueError("pass either venv or keywords to build one, not both")
+        if not isinstance(venv, CreepingGaitVectorEnv):
+            raise ValueError(f"venv must be a CreepingGaitVectorEnv, got {type(venv).__name__}")
+        if venv.autoreset_mode != gym.vector.AutoresetMode.SAME_STEP:
+            raise ValueError("the SB3 adapter needs a vector env with autoreset_mode SAME_STEP")
+        self.venv = venv
+        self.actions: NDArray[np.float32] | None = None
+        super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
+
+    def reset(self) -> NDArray[np.float32]:
+        """Reset all sub-environments (with the seed / options set before, once)."""
+        seed = self._seeds[0]
+        options = self._options[0] or None
+        obs, info = self.venv.reset(seed=seed, options=options)
+        self.reset_infos = [{"beta": float(b)} for b in info["beta"]]
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_wait(self) -> VecEnvStepReturn:
+        """One step of every sub-environment (each ends its episode and restarts)."""
+        obs, rewards, terminated, truncated, info = self.venv.step(self._pop_actions())
+        final = info["final_info"]
+        final_obs = info["final_obs"]
+        seq_legs = final["sequence_legs"].tolist()
+        margin = final["margin_longitudinal"].tolist()
+        floored = final["floored"].tolist()
+        optimum = final["optimum"].tolist()
+        regret = final["regret"].tolist() if "regret" in final else [math.nan] * self.num_envs
+        details = final.get("infos")
+        infos: list[dict[str, Any]] = []
+        for k in range(self.num_envs):
+            d: dict[str, Any] = {} if details is None else dict(details[k])
+            d.update(
+                terminal_observation=final_obs[k].copy(),
+                **{"TimeLimit.truncated": bool(truncated[k] and not terminated[k])},
+                beta=float(final["beta"][k]),
+                margin_longitudinal=_opt(margin[k]),
+                floored=floored[k],
+                sequence=sequence_string(seq_legs[k]),
+                optimum=_opt(optimum[k]),
+                regret=_opt(regret[k]),
+            )
+            infos.append(d)
+        self.reset_infos = [{"beta": float(b)} for b in info["beta"]]
+        dones = terminated | truncated
+        return obs, rewards.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        """Close the vector environment."""
+        self.venv.close()

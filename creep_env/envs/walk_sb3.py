@@ -12,26 +12,27 @@ are true ends), ``episode_return`` (the window's floored minimum margin), ``marg
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
+from creep_env.envs.sb3 import BatchVecEnv
 from creep_env.envs.walk_vector import CreepingGaitWalkVectorEnv
 
 __all__ = ["CreepingGaitWalkSB3VecEnv"]
 
 
-class CreepingGaitWalkSB3VecEnv(VecEnv):
+class CreepingGaitWalkSB3VecEnv(BatchVecEnv):
     """SB3 ``VecEnv`` running ``CreepingGaitWalkVectorEnv`` (see the module docstring).
 
     Args:
         num_envs: number of sub-environments.
         **env_kwargs: keywords of ``CreepingGaitWalkVectorEnv``.
     """
+
+    venv: CreepingGaitWalkVectorEnv
 
     def __init__(self, *, num_envs: int = 8, **env_kwargs: Any) -> None:
         self.venv = CreepingGaitWalkVectorEnv(num_envs, **env_kwargs)
@@ -50,16 +51,9 @@ class CreepingGaitWalkSB3VecEnv(VecEnv):
         self.reset_infos = [{} for _ in range(self.num_envs)]
         return obs
 
-    def step_async(self, actions: np.ndarray) -> None:
-        """Store the actions for ``step_wait``."""
-        self.actions = actions
-
     def step_wait(self) -> VecEnvStepReturn:
         """One decision of every sub-environment (finished rows restart)."""
-        if self.actions is None:
-            raise RuntimeError("step_async() must come before step_wait()")
-        obs, rewards, terminated, truncated, info = self.venv.step(self.actions)
-        self.actions = None
+        obs, rewards, terminated, truncated, info = self.venv.step(self._pop_actions())
         self._returns += rewards
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         dones = terminated | truncated
@@ -81,42 +75,3 @@ class CreepingGaitWalkSB3VecEnv(VecEnv):
 
     def close(self) -> None:
         """Nothing to release."""
-
-    def _indices(self, indices: VecEnvIndices) -> list[int]:
-        if indices is None:
-            return list(range(self.num_envs))
-        if isinstance(indices, int):
-            return [indices]
-        return list(indices) if isinstance(indices, Iterable) else [int(indices)]
-
-    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        """The vector environment's attribute, once per requested index."""
-        value = getattr(self.venv, attr_name)
-        return [value for _ in self._indices(indices)]
-
-    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        """Set an attribute of the whole batch (all indices at once only)."""
-        if len(self._indices(indices)) != self.num_envs:
-            raise ValueError("the sub-environments share one batch: set attributes for all")
-        setattr(self.venv, attr_name, value)
-
-    def env_method(
-        self,
-        method_name: str,
-        *method_args: Any,
-        indices: VecEnvIndices = None,
-        **method_kwargs: Any,
-    ) -> list[Any]:
-        """Call a method of the vector environment once; its result for each index."""
-        result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
-        return [result for _ in self._indices(indices)]
-
-    def env_is_wrapped(
-        self, wrapper_class: type[gym.Wrapper[Any, Any, Any, Any]], indices: VecEnvIndices = None
-    ) -> list[bool]:
-        """Never wrapped (there are no per-env objects)."""
-        return [False for _ in self._indices(indices)]
-
-    def get_images(self) -> Sequence[NDArray[np.uint8] | None]:
-        """No rendering in the batch: use the single environment."""
-        return [None for _ in range(self.num_envs)]
