@@ -37,6 +37,7 @@ __all__ = [
     "MarginTrace",
     "PhaseMargins",
     "SupportPhase",
+    "convex_hull",
     "crossing_pairs",
     "interference",
     "longitudinal_margin",
@@ -167,8 +168,9 @@ def _cross(o: Point, p: Point, q: Point) -> float:
     return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0])
 
 
-def _hull(points: list[Point]) -> list[Point]:
-    """Convex hull, counter-clockwise, collinear points dropped (monotone chain)."""
+def convex_hull(points: Sequence[Point]) -> list[Point]:
+    """Convex hull of 2-D points, counter-clockwise, collinear points dropped (monotone
+    chain)."""
     pts = sorted(set(points))
     if len(pts) <= 2:
         return pts
@@ -196,7 +198,7 @@ def _segment_distance(p: Point, q: Point) -> float:
 def static_margin(points: list[Point]) -> float:
     """Static stability margin (Def. 4): signed distance from the COG at 0 to the
     boundary of the support pattern, positive inside."""
-    hull = _hull(points)
+    hull = convex_hull(points)
     if not hull:
         return -math.inf
     if len(hull) == 1:

@@ -17,32 +17,11 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 from numpy.typing import NDArray
 
-from creep_env.margins import longitudinal_margin
+from creep_env.margins import convex_hull, longitudinal_margin
 
 __all__ = ["render_walk"]
 
 _COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b")
-
-
-def _hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    pts = sorted(set(points))
-    if len(pts) <= 2:
-        return pts
-
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower: list[tuple[float, float]] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple[float, float]] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return lower[:-1] + upper[:-1]
 
 
 def render_walk(env: Any) -> NDArray[np.uint8]:
@@ -70,7 +49,7 @@ def render_walk(env: Any) -> NDArray[np.uint8]:
             top.plot([env.p[i]], [y], "o", mfc="none", mec=c, ms=11)
             top.text(env.p[i], y + 0.25 * hw, f"{frac:.0%}", ha="center", size=8, color=c)
         top.text(task.lo[i], y + 0.12 * hw, str(i + 1), size=9, color=c)
-    hull = _hull(supporting)
+    hull = convex_hull(supporting)
     if len(hull) >= 3:
         top.add_patch(Polygon(hull, closed=True, fc="#cccccc", ec="k", alpha=0.5))
     elif len(hull) == 2:

@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from creep_env.gait import GaitError, GaitFormula
-from creep_env.margins import longitudinal_margin
+from creep_env.margins import convex_hull, longitudinal_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.walk import PERIOD_S, WalkResult, walk
 
@@ -69,28 +69,6 @@ _EYE3 = np.eye(3).reshape(-1)
 
 class RenderError(OSError):
     """No OpenGL context could be made, or a video could not be written."""
-
-
-def convex_hull(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
-    """Convex hull of 2-D points, counter-clockwise (monotone chain)."""
-    pts = sorted(set(points))
-    if len(pts) <= 2:
-        return pts
-
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower: list[tuple[float, float]] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0.0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple[float, float]] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0.0:
-            upper.pop()
-        upper.append(p)
-    return lower[:-1] + upper[:-1]
 
 
 class FrameRenderer:
