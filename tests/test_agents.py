@@ -13,36 +13,16 @@ import pytest
 
 pytest.importorskip("yaml")
 
-from creep_env.cli import main
+from train_configs import tiny_yaml
 
-TINY = """\
-name: tiny
-algo: ppo
-seed: 0
-total_steps: 512
-env:
-  beta: 0.85
-  encoding: ordered
-ppo:
-  n_envs: 16
-  n_steps: 4
-  batch_size: 32
-  n_epochs: 2
-  gamma: 0.0
-  gae_lambda: 0.0
-  net_arch: [16, 16]
-log:
-  eval_every: 128
-  checkpoint_every: 256
-  tensorboard: {tb}
-eval:
-  figure: {fig}
-"""
+from creep_env.cli import main
 
 
 def tiny_config(tmp_path: Path, tensorboard: bool = False, figure: bool = False) -> Path:
     p = tmp_path / "tiny.yaml"
-    text = TINY.format(tb=str(tensorboard).lower(), fig=str(figure).lower())
+    text = tiny_yaml(
+        {"env.encoding": "ordered", "log.tensorboard": tensorboard, "eval.figure": figure}
+    )
     p.write_text(text, encoding="utf-8")
     return p
 

@@ -19,6 +19,8 @@ import pytest
 pytest.importorskip("yaml")
 pytest.importorskip("stable_baselines3")
 
+from train_configs import tiny_yaml
+
 from agents.runs import read_curve
 from creep_env.cli import main
 
@@ -30,28 +32,10 @@ if not Path("/proc/self/task").is_dir():  # pragma: no cover
 TIMEOUT = 600.0
 """Seconds any one wait may take (a generous bound for a loaded 2-core machine)."""
 
-TINY = """\
-name: tiny
-algo: ppo
-seed: 0
-total_steps: {steps}
-env:
-  beta: 0.85
-ppo:
-  n_envs: 16
-  n_steps: 4
-  batch_size: 32
-  n_epochs: 2
-  gamma: 0.0
-  gae_lambda: 0.0
-  net_arch: [16, 16]
-log:
-  eval_every: 128
-  checkpoint_every: {every}
-  tensorboard: false
-eval:
-  figure: false
-"""
+
+def tiny(steps: int, every: int) -> str:
+    """The tiny config with ``steps`` total steps and a checkpoint every ``every``."""
+    return tiny_yaml({"total_steps": steps, "log.checkpoint_every": every})
 
 
 def wait_for(cond: Callable[[], bool], what: str, timeout: float = TIMEOUT) -> None:
@@ -115,7 +99,7 @@ def manifests(root: Path) -> list[Path]:
 
 
 def write_sweep(tmp_path: Path, steps_: int, every: int) -> Path:
-    (tmp_path / "tiny.yaml").write_text(TINY.format(steps=steps_, every=every))
+    (tmp_path / "tiny.yaml").write_text(tiny(steps_, every))
     s = tmp_path / "sweep.yaml"
     s.write_text(
         f"out: {tmp_path / 'out'}\nseeds: 2\ngroups:\n  - config: {tmp_path / 'tiny.yaml'}\n"
@@ -126,7 +110,7 @@ def write_sweep(tmp_path: Path, steps_: int, every: int) -> Path:
 
 def reference(tmp_path: Path, steps_: int, every: int, beta: float, seed: int) -> Path:
     cfg = tmp_path / "ref.yaml"
-    cfg.write_text(TINY.format(steps=steps_, every=every))
+    cfg.write_text(tiny(steps_, every))
     ref = tmp_path / f"ref_{beta}_{seed}"
     argv = ["train", "--config", str(cfg), "--out", str(ref), "--quiet", "--seed", str(seed)]
     assert main([*argv, "--set", f"env.beta={beta}"]) == 0
@@ -219,7 +203,7 @@ def test_two_sweeps_on_one_out_and_train_on_a_busy_folder_are_refused(tmp_path: 
 def test_train_killed_while_checkpointing_resumes_exactly(tmp_path: Path) -> None:
     # D2: a checkpoint every rollout, so the kill very likely lands in or near a save
     cfg = tmp_path / "tiny.yaml"
-    cfg.write_text(TINY.format(steps=2048, every=64))
+    cfg.write_text(tiny(2048, every=64))
     run = tmp_path / "run"
     proc = creep("train", "--config", str(cfg), "--out", str(run), "--quiet",
                  cwd=tmp_path, log=tmp_path / "train.log")  # fmt: skip

@@ -18,6 +18,8 @@ import pytest
 
 pytest.importorskip("yaml")
 
+from train_configs import tiny_yaml
+
 from agents.config import ConfigError, config_from_dict, load_config
 from agents.runs import (
     LockedError,
@@ -31,28 +33,7 @@ from agents.runs import (
 from agents.sweep import expand, load_sweep
 from creep_env.cli import main
 
-TINY = """\
-name: tiny
-algo: ppo
-seed: 0
-total_steps: 512
-env:
-  beta: 0.85
-ppo:
-  n_envs: 16
-  n_steps: 4
-  batch_size: 32
-  n_epochs: 2
-  gamma: 0.0
-  gae_lambda: 0.0
-  net_arch: [16, 16]
-log:
-  eval_every: 64
-  checkpoint_every: 128
-  tensorboard: false
-eval:
-  figure: false
-"""
+TINY = tiny_yaml({"log.eval_every": 64, "log.checkpoint_every": 128})
 
 BOMB = "".join(
     f"    {c}: &{c} [{', '.join([f'*{p}'] * 9) if p.strip() else ', '.join(['x'] * 9)}]\n"

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 pytest.importorskip("yaml")
+
+from train_configs import tiny_yaml
 
 from agents.sweep import (
     LocalExecutor,
@@ -22,31 +25,16 @@ from agents.sweep import (
 )
 from creep_env.cli import main
 
-BASE = """\
-name: {name}
-algo: {algo}
-total_steps: 256
-env:
-  beta: 0.85
-ppo:
-  n_envs: 16
-  n_steps: 4
-  batch_size: 32
-  n_epochs: 2
-  net_arch: [16, 16]
-baseline:
-  batch_size: 64
-log:
-  eval_every: 128
-  checkpoint_every: 0
-  tensorboard: false
-eval:
-  figure: false
-"""
+
+def base(name: str, algo: str) -> str:
+    """The sweep's base config: the tiny one without a seed or discounting settings."""
+    changes: dict[str, Any] = {"name": name, "algo": algo, "seed": None, "total_steps": 256}
+    changes |= {"ppo.gamma": None, "ppo.gae_lambda": None, "baseline.batch_size": 64}
+    return tiny_yaml({**changes, "log.checkpoint_every": 0})
 
 
 def setup(tmp_path: Path, algo: str = "random") -> Path:
-    (tmp_path / "base.yaml").write_text(BASE.format(name=f"s_{algo}", algo=algo))
+    (tmp_path / "base.yaml").write_text(base(f"s_{algo}", algo))
     sweep = tmp_path / "sweep.yaml"
     sweep.write_text(
         f"out: {tmp_path / 'out'}\n"
