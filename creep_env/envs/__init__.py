@@ -63,7 +63,7 @@ _ENTRY: dict[str, tuple[str, str | None]] = {
 }
 
 ENV_IDS = tuple(_ENTRY)
-"""Every id this package registers."""
+"""Every gait-design id this package registers (the walking id is WALK_ENV_ID)."""
 
 SCORED_IDS = (*ENV_IDS, WALK_ENV_ID)
 """The ids with normalised-score constants (``creep_env.score``): every registered id."""
