@@ -70,7 +70,7 @@ def _episode(
         "period": info["period"],
         "duty_factor": info["duty_factor"],
         "fell": bool(info["fell"]),
-        "gait": info["gait"],
+        "gait": info.get("gait"),
     }
 
 

@@ -6,9 +6,10 @@ numbers, the goals and pass/fail; it is not part of the test suite.
 
 Both comparisons are taken in interleaved rounds (every round times each case once, as
 the best of three short runs), so a change of machine load hits all cases of a round
-alike; the table shows medians over rounds. Actions are the full-stroke corner ``(1, 1)``
-plus Gaussian noise (std 0.3), clipped: the machine walks for a while, sometimes falls,
-and restarts, as during training.
+alike; the table shows medians over rounds. Times are the CPU time of this process
+(``time.process_time``, one thread): env steps per second are per second of one core.
+Actions are the full-stroke corner ``(1, 1)`` plus Gaussian noise (std 0.3), clipped:
+the machine walks for a while, sometimes falls, and restarts, as during training.
 
 Goals (issue 12):
 
@@ -24,6 +25,7 @@ import argparse
 import os
 import platform
 import statistics
+import time
 import timeit
 from collections.abc import Callable
 from typing import Any
@@ -36,8 +38,11 @@ from creep_env.envs import WALK_ENV_ID
 
 
 def best_time(fn: Callable[[], Any], number: int) -> float:
-    """Best mean seconds per call over 3 runs of ``number`` calls."""
-    return min(timeit.repeat(fn, number=number, repeat=3)) / number
+    """Best mean CPU seconds of this process per call over 3 runs of ``number`` calls
+    (``time.process_time``: the time the process ran, on one core, not the time other
+    processes of a shared machine took from it)."""
+    timer = timeit.Timer(fn, timer=time.process_time)
+    return min(timer.repeat(number=number, repeat=3)) / number
 
 
 def _actions(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:

@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 
 from creep_env.gait import EVENT_TOL
 
-__all__ = ["CHUNK", "instant_rows", "min_longitudinal_rows"]
+__all__ = ["CHUNK", "instant_rows", "min_longitudinal_rows", "support_margin"]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -221,25 +221,68 @@ def _phases_row(
             u = _frac(mid - phi[r, i])
             down[i] = u <= beta[r, i]
             x[i] = gamma[r, i] - u
+        m_phase = support_margin(x, delta[r], down)
+        if m_phase == -np.inf:  # no foot down on one side: not straddling
+            return -np.inf
+        best = min(best, m_phase - 0.5 * g)
+    return best
+
+
+@_jit
+def support_margin(x: FloatArray, delta: FloatArray, down: BoolArray) -> float:
+    """Longitudinal margin (Def. 10) of the feet ``(x[i], delta[i])`` with ``down[i]``
+    around the COG at 0: ``min(b, -a)`` of the support pattern's cross-section ``[a, b]``
+    on the x axis (the crossings of every left-right pair and the feet on the axis), as
+    ``margins.longitudinal_margin``; ``-inf`` when the feet do not straddle the axis.
+    The phase route's support margin, and the walking env's (``envs/walk_kernel.py``).
+
+    With one lateral offset per side (Eq. 23, every ``LegGeometry``) a pair's crossing
+    is monotone in both x's, and so is each rounded operation of its formula, so the
+    extreme crossings are those of the extreme feet of the two sides, bit for bit (as
+    ``margins.longitudinal_margins``): two crossings instead of a loop over the pairs.
+    """
+    n = x.shape[0]
+    lo_l = lo_r = np.inf
+    hi_l = hi_r = -np.inf
+    d_l = d_r = 0.0
+    uniform = True
+    for i in range(n):
+        if down[i]:
+            di = delta[i]
+            if di > 0.0:
+                uniform = uniform and (d_l == 0.0 or di == d_l)
+                d_l = di
+                lo_l = min(lo_l, x[i])
+                hi_l = max(hi_l, x[i])
+            elif di < 0.0:
+                uniform = uniform and (d_r == 0.0 or di == d_r)
+                d_r = di
+                lo_r = min(lo_r, x[i])
+                hi_r = max(hi_r, x[i])
+    if d_l == 0.0 or d_r == 0.0:
+        return -np.inf
+    if uniform:
+        w_l = -d_r / (d_l - d_r)
+        w_r = d_l / (d_l - d_r)
+        a = w_l * lo_l + w_r * lo_r
+        b = w_l * hi_l + w_r * hi_r
+    else:
         a = np.inf
         b = -np.inf
         for i in range(n):
-            di = delta[r, i]
+            di = delta[i]
             if di > 0.0 and down[i]:
                 for j in range(n):
-                    dj = delta[r, j]
+                    dj = delta[j]
                     if dj < 0.0 and down[j]:
                         c = (-dj / (di - dj)) * x[i] + (di / (di - dj)) * x[j]
                         a = min(a, c)
                         b = max(b, c)
-        if b == -np.inf:  # no foot down on one side: not straddling
-            return -np.inf
-        for i in range(n):
-            if delta[r, i] == 0.0 and down[i]:
-                a = min(a, x[i])
-                b = max(b, x[i])
-        best = min(best, min(b, -a) - 0.5 * g)
-    return best
+    for i in range(n):
+        if delta[i] == 0.0 and down[i]:
+            a = min(a, x[i])
+            b = max(b, x[i])
+    return float(min(b, -a))
 
 
 @_jit

@@ -31,9 +31,11 @@ __all__ = [
     "ENCODING_NAMES",
     "PHASE_ACTIONS",
     "REWARD_KINDS",
+    "WALK_STARTS",
     "RewardKind",
     "SettingError",
     "TaskSpec",
+    "WalkSpec",
     "arguments_table",
     "check_beta",
     "check_geometry",
@@ -142,18 +144,28 @@ class TaskSpec:
     ) -> TaskSpec:
         """The spec of an environment's keywords; unknown (or ``exclude``d) names raise a
         one-line ``ValueError`` listing the known ones."""
-        known = [f.name for f in fields(cls) if f.name not in set(exclude)]
-        unknown = sorted(set(kwargs) - set(known))
-        if unknown:
-            raise ValueError(
-                f"{who} has no setting {', '.join(map(repr, unknown))}; known: {', '.join(known)}"
-            )
-        return cls(**kwargs)
+        return _from_kwargs(cls, kwargs, exclude, who)
 
     def kwargs(self, *, exclude: Iterable[str] = ()) -> dict[str, Any]:
         """The settings as keywords (``TaskSpec(**spec.kwargs()) == spec``)."""
-        skip = set(exclude)
-        return {f.name: getattr(self, f.name) for f in fields(self) if f.name not in skip}
+        return _kwargs(self, exclude)
+
+
+def _from_kwargs(cls: type[_T], kwargs: Mapping[str, Any], exclude: Iterable[str], who: str) -> _T:
+    """``cls(**kwargs)`` for a settings dataclass; unknown (or ``exclude``d) names raise a
+    one-line ``ValueError`` listing the known ones."""
+    known = [f.name for f in fields(cls) if f.name not in set(exclude)]  # type: ignore[arg-type]
+    unknown = sorted(set(kwargs) - set(known))
+    if unknown:
+        raise ValueError(
+            f"{who} has no setting {', '.join(map(repr, unknown))}; known: {', '.join(known)}"
+        )
+    return cls(**kwargs)
+
+
+def _kwargs(spec: Any, exclude: Iterable[str]) -> dict[str, Any]:
+    skip = set(exclude)
+    return {f.name: getattr(spec, f.name) for f in fields(spec) if f.name not in skip}
 
 
 # ------------------------------------------------------------------ checks
@@ -325,14 +337,18 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
 
 # ------------------------------------------------------------------ docs
 def arguments_table(
-    *, exclude: Iterable[str] = (), extra: Iterable[tuple[str, str, str, str]] = ()
+    *,
+    exclude: Iterable[str] = (),
+    extra: Iterable[tuple[str, str, str, str]] = (),
+    spec: type[Any] | None = None,
 ) -> str:
     """The Markdown Arguments table of the settings (minus ``exclude``), followed by the
-    ``extra`` rows ``(name, type, default, description)`` of one environment."""
+    ``extra`` rows ``(name, type, default, description)`` of one environment. ``spec``:
+    the settings class (default ``TaskSpec``; ``WalkSpec`` for the walking env)."""
     skip = set(exclude)
     rows = [
         (f.name, f.metadata["type"], _default_doc(f.default), f.metadata["doc"])
-        for f in fields(TaskSpec)
+        for f in fields(TaskSpec if spec is None else spec)
         if f.name not in skip
     ]
     lines = ["| Parameter | Type | Default | Description |", "| --- | --- | --- | --- |"]
@@ -363,3 +379,96 @@ def with_arguments_table(cls: type[_T], table: str) -> type[_T]:
 
 def _default_doc(value: Any) -> str:
     return f'"{value}"' if isinstance(value, str) else repr(value)
+
+
+# ------------------------------------------------------------ the walking task
+WALK_STARTS: tuple[str, ...] = ("random", "center")
+"""Values of the walking env's ``start=``."""
+
+
+@dataclass(frozen=True)
+class WalkSpec:
+    """The validated settings of ``creep_env/CreepingGaitWalk-v0`` (walking step by step,
+    ``docs/walk.md``): the single env, its vector form and the training configs derive
+    from it, as the gait-design task's from ``TaskSpec``. Construction checks every value
+    (``SettingError`` naming the setting); ``geometry=None`` becomes
+    ``LegGeometry.default(n_legs)``.
+    """
+
+    beta: float = _setting(0.9, "float", "swing time is 1 - beta (beta in (0, 1))")
+    n_legs: int = _setting(4, "int", f"number of legs, even, 4 to {MAX_LEGS}")
+    geometry: LegGeometry | None = _setting(  # noqa: RUF009  (a field() with docs)
+        None, "LegGeometry \\| None", "foot workspaces; None: LegGeometry.default(n_legs)"
+    )
+    warmup: float = _setting(6.0, "float", "unscored time at the start (>= 0)")
+    window: float = _setting(6.0, "float", "scored time after the warm-up (> 0)")
+    start: str = _setting("random", "str", 'starting posture: "random" or "center"')
+    margin_floor: float = _setting(-1.0, "float", "floor of the score (<= 0)")
+    full_info: bool = _setting(False, "bool", "cycle keys of the info at every step")
+
+    def __post_init__(self) -> None:
+        for name, value in _walk_checks(self).items():
+            object.__setattr__(self, name, value)
+
+    @property
+    def leg_geometry(self) -> LegGeometry:
+        """``geometry`` (never None after construction)."""
+        assert self.geometry is not None
+        return self.geometry
+
+    def replace(self, **changes: Any) -> WalkSpec:
+        """A copy with some settings changed (checked again)."""
+        return replace(self, **changes)
+
+    @classmethod
+    def from_kwargs(
+        cls, kwargs: Mapping[str, Any], *, exclude: Iterable[str] = (), who: str = "the task"
+    ) -> WalkSpec:
+        """The spec of an environment's keywords (see ``TaskSpec.from_kwargs``)."""
+        return _from_kwargs(cls, kwargs, exclude, who)
+
+    def kwargs(self, *, exclude: Iterable[str] = ()) -> dict[str, Any]:
+        """The settings as keywords (``WalkSpec(**spec.kwargs()) == spec``)."""
+        return _kwargs(self, exclude)
+
+
+def _walk_checks(spec: WalkSpec) -> dict[str, Any]:
+    """Every walking setting checked and normalised (the only place their ranges are)."""
+    out: dict[str, Any] = {"beta": _number("beta", spec.beta)}
+    if not 0.0 < out["beta"] < 1.0:
+        raise SettingError(
+            "beta", f"beta = {out['beta']} must be in (0, 1): a swing takes 1 - beta > 0"
+        )
+    n = out["n_legs"] = check_n_legs(spec.n_legs)
+    geo = spec.geometry
+    if geo is not None and not isinstance(geo, LegGeometry):
+        raise SettingError("geometry", f"geometry must be a LegGeometry, got {type(geo).__name__}")
+    geo = LegGeometry.default(n) if geo is None else geo
+    if geo.n_legs != n:
+        raise SettingError("geometry", f"geometry has {geo.n_legs} legs but n_legs = {n}")
+    for i in range(1, n + 1):
+        for j in range(i + 2, n + 1, 2):  # same side, i ahead of j
+            if geo.workspace(i)[0] < geo.workspace(j)[1]:
+                raise SettingError(
+                    "geometry",
+                    f"workspaces of legs {i} and {j} overlap along x; the walking env needs "
+                    "disjoint same-side workspaces (no interference, Eq. 50-51)",
+                )
+    out["geometry"] = geo
+    out["warmup"] = _number("warmup", spec.warmup)
+    if out["warmup"] < 0.0:
+        raise SettingError("warmup", f"warmup = {out['warmup']} must be >= 0")
+    out["window"] = _number("window", spec.window)
+    if not out["window"] > 0.0:
+        raise SettingError("window", f"window = {out['window']} must be > 0")
+    if spec.start not in WALK_STARTS:
+        raise SettingError(
+            "start", f"start = {spec.start!r}; choose one of {', '.join(WALK_STARTS)}"
+        )
+    out["margin_floor"] = _number("margin_floor", spec.margin_floor)
+    if out["margin_floor"] > 0.0:
+        raise SettingError(
+            "margin_floor", f"margin_floor = {out['margin_floor']} must be <= 0 (length units)"
+        )
+    out["full_info"] = _flag("full_info", spec.full_info)
+    return out

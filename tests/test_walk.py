@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import ast
+import dataclasses
 import inspect
 import math
 import re
-import typing
 import warnings
 
 import gymnasium as gym
@@ -26,11 +26,13 @@ from creep_env.envs.walk import (
     replay_gait,
     walk_optimum,
 )
+from creep_env.envs.walk_vector import CreepingGaitWalkVectorEnv
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import longitudinal_margin, min_longitudinal_margin
 from creep_env.oracle import rank_sequences
 from creep_env.paper import eq5_gait, eq78_gait
+from creep_env.spec import SettingError, WalkSpec
 
 GEO = LegGeometry.default(4)
 INFO_KEYS = {
@@ -391,19 +393,58 @@ def test_docstring_info_keys_match_info() -> None:
     env = CreepingGaitWalkEnv()
     _, info0 = env.reset(seed=0)
     _, _, _, _, info = env.step(env.action_space.sample())
-    assert documented == set(info) == set(info0) == INFO_KEYS
+    assert documented == INFO_KEYS
+    assert set(info) == set(info0) == INFO_KEYS - {"gait"}  # gait: only once computed
 
 
-def test_docstring_arguments_table_matches_signature() -> None:
+def test_sync_vector_env_batches_the_infos_across_episode_ends() -> None:
+    # the info keys keep one type (gait: a dict or absent), so SyncVectorEnv can batch
+    # them when some episodes end with a full cycle and others without one
+    venv = gym.make_vec(WALK_ENV_ID, num_envs=8, vectorization_mode="sync", warmup=1.0, window=2.0)
+    venv.reset(seed=0)
+    rng = np.random.default_rng(0)
+    with_gait = ended = 0
+    for _ in range(120):
+        a = np.clip(1.0 + 0.3 * rng.normal(size=(8, 2)), -1, 1).astype(np.float32)
+        _, _, term, _, info = venv.step(a)
+        ended += int(term.sum())
+        with_gait += int(info.get("_gait", np.zeros(8, bool)).sum())
+    assert ended > 10 and with_gait > 0
+
+
+def test_docstring_arguments_table_is_the_spec() -> None:
     doc = inspect.getdoc(CreepingGaitWalkEnv) or ""
     rows = _table(doc, "| Parameter")
-    params = inspect.signature(CreepingGaitWalkEnv.__init__, eval_str=True).parameters
-    assert [r[0] for r in rows] == [p for p in params if p != "self"]
-    for name, typ, default, _ in rows:
-        p = params[name]
-        assert p.default == ast.literal_eval(default)
-        documented = eval(typ.replace("\\|", "|"), {"LegGeometry": LegGeometry})
-        assert documented == p.annotation or typing.get_origin(p.annotation) is None, name
+    spec_fields = {f.name: f for f in dataclasses.fields(WalkSpec)}
+    assert [r[0] for r in rows] == [*spec_fields, "render_mode"]
+    for name, typ, default, _ in rows[:-1]:
+        assert spec_fields[name].default == ast.literal_eval(default), name
+        assert typ == spec_fields[name].metadata["type"], name
+    with pytest.raises(ValueError, match="no setting 'bet'; known: beta, n_legs"):
+        CreepingGaitWalkEnv(bet=0.9)
+    with pytest.raises(ValueError, match="no setting 'bet'"):
+        CreepingGaitWalkVectorEnv(2, bet=0.9)
+
+
+@pytest.mark.parametrize(
+    ("kw", "setting"),
+    [
+        ({"beta": 1.0}, "beta"),
+        ({"beta": "x"}, "beta"),
+        ({"n_legs": 5}, "n_legs"),
+        ({"warmup": -1.0}, "warmup"),
+        ({"window": 0.0}, "window"),
+        ({"start": "left"}, "start"),
+        ({"margin_floor": 0.5}, "margin_floor"),
+        ({"full_info": 1}, "full_info"),
+        ({"geometry": LegGeometry.default(6)}, "geometry"),
+    ],
+)
+def test_walk_spec_names_the_bad_setting(kw: dict, setting: str) -> None:
+    with pytest.raises(SettingError) as err:
+        WalkSpec(**kw)
+    assert err.value.setting == setting and "\n" not in str(err.value)
+    assert WalkSpec(**WalkSpec().kwargs()) == WalkSpec()
 
 
 def test_docs_walk_example_runs(capsys: pytest.CaptureFixture[str]) -> None:

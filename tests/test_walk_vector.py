@@ -70,3 +70,8 @@ def test_make_vec_and_errors() -> None:
 
 def test_vector_equals_single_hexapod() -> None:
     assert _compare(0.9, 7, 200, n_envs=16, n_legs=6, warmup=1.0, window=2.0) > 5
+
+
+def test_vector_equals_single_centre_starts() -> None:
+    # autoreset to the centre posture (no random numbers) inside the compiled step
+    assert _compare(0.9, 4, 200, start="center", std=0.5, warmup=1.0, window=2.0) > 5

@@ -9,11 +9,13 @@ each touchdown the agent decides for that foot where in its workspace
 creeping, footfall order or periodicity is built in: any number of feet may be in the
 air, in any order.
 
-Margins come from the model's public primitive ``creep_env.margins.longitudinal_margin``
-(Def. 10) of the supporting feet: between two decision points the set of supporting
-feet is constant and every foot moves at unit speed, so the margin is concave and
-piecewise linear in time and its minimum over the interval is at one of its two ends.
-The reward is therefore exact and event-based (no sampling); see ``docs/walk.md``.
+Between two decision points the set of supporting feet changes only at lift-offs and
+every foot moves at unit speed, so the margin (Def. 10) is concave and piecewise linear
+in time on each piece of constant support and its minimum over the piece is at one of
+its two ends. The reward is therefore exact and event-based (no sampling); see
+``docs/walk.md``. The step itself is compiled (``creep_env.envs.walk_kernel``, one row
+here, N in the vector env), its margins from the compiled margin engine
+(``creep_env.engine.support_margin``).
 
 The optimum (``walk_optimum``) and the scripted controller that executes a gait formula
 (``GaitController``, ``replay_gait``; the command ``creep replay``) live here too.
@@ -31,9 +33,10 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
+from creep_env.envs.walk_kernel import WalkState
+from creep_env.gait import GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
-from creep_env.margins import longitudinal_margin, longitudinal_margin_sides
+from creep_env.spec import WalkSpec, arguments_table, with_arguments_table
 
 __all__ = [
     "CreepingGaitWalkEnv",
@@ -46,8 +49,6 @@ __all__ = [
 ]
 
 ObsArray = NDArray[np.float32]
-DEFAULT_BETA = 0.9
-DEFAULT_MARGIN_FLOOR = -1.0
 PERIODIC_TOL = 1e-6
 """Two cycles are the same when their event times and landing spots agree to this."""
 
@@ -61,7 +62,8 @@ def _finite(name: str, value: Any) -> float:
     return f
 
 
-def _count(name: str, value: Any, low: int) -> int:
+def count_arg(name: str, value: Any, low: int) -> int:
+    """``value`` if it is an int >= ``low``, else a one-line ``ValueError``."""
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
         raise ValueError(f"{name} must be an int >= {low}, got {value!r}")
     return int(value)
@@ -105,57 +107,21 @@ def walk_optimum(beta: float, geometry: LegGeometry) -> tuple[float, float] | No
 
 # ------------------------------------------------------------------- the task
 class WalkTask:
-    """Validated settings shared by the single and the vector walking environment.
-
-    The arguments are those of ``CreepingGaitWalkEnv`` (see its Arguments table).
+    """What the single and the vector walking environment derive from the settings
+    (``creep_env.spec.WalkSpec``): workspaces, swing time, horizon, the optimum, sizes.
     """
 
-    def __init__(
-        self,
-        *,
-        beta: float = DEFAULT_BETA,
-        n_legs: int = 4,
-        geometry: LegGeometry | None = None,
-        warmup: float = 6.0,
-        window: float = 6.0,
-        start: str = "random",
-        margin_floor: float = DEFAULT_MARGIN_FLOOR,
-    ) -> None:
-        self.beta = _finite("beta", beta)
-        if not 0.0 < self.beta < 1.0:
-            raise ValueError(f"beta = {self.beta} must be in (0, 1): a swing takes 1 - beta > 0")
-        self.n_legs = _count("n_legs", n_legs, 4)
-        if self.n_legs % 2:
-            raise ValueError(f"n_legs = {self.n_legs} must be even")
-        if geometry is not None and not isinstance(geometry, LegGeometry):
-            raise ValueError(f"geometry must be a LegGeometry, got {type(geometry).__name__}")
-        self.geometry = LegGeometry.default(self.n_legs) if geometry is None else geometry
-        if self.geometry.n_legs != self.n_legs:
-            raise ValueError(f"geometry has {self.geometry.n_legs} legs but n_legs = {self.n_legs}")
+    def __init__(self, spec: WalkSpec) -> None:
+        self.spec = spec
+        """The validated settings."""
+        self.beta, self.n_legs, self.geometry = spec.beta, spec.n_legs, spec.leg_geometry
+        self.warmup, self.window, self.start = spec.warmup, spec.window, spec.start
+        self.margin_floor = spec.margin_floor
         n = self.n_legs
         self.lo = tuple(self.geometry.workspace(leg)[0] for leg in range(1, n + 1))
         self.hi = tuple(self.geometry.workspace(leg)[1] for leg in range(1, n + 1))
-        for i in range(n):
-            for j in range(i + 2, n, 2):  # same side, i ahead of j
-                if self.lo[i] < self.hi[j]:
-                    raise ValueError(
-                        f"workspaces of legs {i + 1} and {j + 1} overlap along x; the walking "
-                        "env needs disjoint same-side workspaces (no interference, Eq. 50-51)"
-                    )
         self.delta = self.geometry.delta()
-        self.warmup = _finite("warmup", warmup)
-        if self.warmup < 0.0:
-            raise ValueError(f"warmup = {self.warmup} must be >= 0")
-        self.window = _finite("window", window)
-        if not self.window > 0.0:
-            raise ValueError(f"window = {self.window} must be > 0")
         self.horizon = self.warmup + self.window
-        if start not in STARTS:
-            raise ValueError(f"start = {start!r}; choose one of {', '.join(STARTS)}")
-        self.start = start
-        self.margin_floor = _finite("margin_floor", margin_floor)
-        if self.margin_floor > 0.0:
-            raise ValueError(f"margin_floor = {self.margin_floor} must be <= 0 (length units)")
         self.swing = 1.0 - self.beta
         self.span = tuple(h - lo for lo, h in zip(self.lo, self.hi, strict=True))
         self.margin_bound = max(max(abs(v) for v in self.lo), max(abs(v) for v in self.hi))
@@ -164,15 +130,6 @@ class WalkTask:
         self.optimum: float | None = None if best is None else best[0]
         self.optimum_period: float | None = None if best is None else best[1]
         self.obs_dim = 6 * n + 4
-        self.left = tuple(i for i in range(n) if self.delta[i] > 0.0)
-        self.right = tuple(i for i in range(n) if self.delta[i] < 0.0)
-        ys_l = {self.delta[i] for i in self.left}
-        ys_r = {self.delta[i] for i in self.right}
-        self.sides: tuple[float, float] | None = (
-            (ys_l.pop(), ys_r.pop()) if len(ys_l) == 1 and len(ys_r) == 1 else None
-        )
-        """The lateral offsets of the two sides (Eq. 23: one each in every LegGeometry);
-        None would take the general ``longitudinal_margin``."""
 
     def action_space(self) -> spaces.Box:
         """``Box(-1, 1, (2,), float32)``: stance fraction and next landing spot."""
@@ -194,26 +151,6 @@ class WalkTask:
             return [0.5 * (self.lo[i] + self.hi[i]) for i in range(n)]
         u = rng.uniform(0.5, 1.0, n)
         return [self.lo[i] + self.span[i] * float(u[i]) for i in range(n)]
-
-    def decode(self, leg: int, x: float, action: Any) -> tuple[float, float]:
-        """``(lift-off x, landing x)`` of leg index ``leg``, now at ``x``, for a Box action
-        (clipped): stance fraction and landing spot (see the Action Space table)."""
-        try:
-            a0, a1 = action.tolist() if isinstance(action, np.ndarray) else action
-            a0, a1 = float(a0), float(a1)
-        except (TypeError, ValueError):
-            raise ValueError(f"action must have 2 entries, got {action!r}") from None
-        if not (-math.inf < a0 < math.inf and -math.inf < a1 < math.inf):
-            raise ValueError(f"action {[a0, a1]} is not finite")
-        a0 = 1.0 if a0 > 1.0 else (-1.0 if a0 < -1.0 else a0)
-        a1 = 1.0 if a1 > 1.0 else (-1.0 if a1 < -1.0 else a1)
-        lo = self.lo[leg]
-        x = min(self.hi[leg], max(lo, x))  # a foot just placed: its spot, up to rounding
-        lift = x - (x - lo) * (0.5 * (a0 + 1.0))
-        return min(x, max(lo, lift)), lo + self.span[leg] * (0.5 * (a1 + 1.0))
-
-
-STARTS = ("random", "center")
 
 
 # --------------------------------------------------------------- cycle analysis
@@ -414,24 +351,16 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     * ``periodic``: the last two cycles are the same (events, times, places to 1e-6).
     * ``period``: length of the last cycle (time = stride length); 0 before one.
     * ``duty_factor``: of the last cycle, ``1 - swings (1 - beta)/(n T)``; 0 before one.
-    * ``gait``: the last cycle as a gait formula dict in strides (when each leg stepped once).
+    * ``gait``: the last cycle as a gait formula dict in strides (present only when it
+      is computed and every leg stepped exactly once in the cycle).
 
     The cycle keys (``sequence`` .. ``gait``) are computed at the end of an episode, and
-    at every step with ``full_info=True``; otherwise they are None / False / 0.
+    at every step with ``full_info=True``; otherwise they are None / False / 0 (and no
+    ``gait``).
 
     ## Arguments
 
-    | Parameter | Type | Default | Description |
-    |-----------|------|---------|-------------|
-    | beta | float | 0.9 | swing time is 1 - beta (beta in (0, 1)) |
-    | n_legs | int | 4 | number of legs, even, >= 4 |
-    | geometry | LegGeometry \| None | None | foot workspaces; None: LegGeometry.default(n_legs) |
-    | warmup | float | 6.0 | unscored time at the start (>= 0) |
-    | window | float | 6.0 | scored time after the warm-up (> 0) |
-    | start | str | "random" | starting posture: "random" or "center" |
-    | margin_floor | float | -1.0 | floor of the score (<= 0) |
-    | full_info | bool | False | cycle keys of the info at every step |
-    | render_mode | str \| None | None | "rgb_array" (top view, like Fig. 3) |
+    {ARGUMENTS_TABLE}
 
     ## Version History
 
@@ -440,31 +369,10 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012
 
-    def __init__(
-        self,
-        *,
-        beta: float = DEFAULT_BETA,
-        n_legs: int = 4,
-        geometry: LegGeometry | None = None,
-        warmup: float = 6.0,
-        window: float = 6.0,
-        start: str = "random",
-        margin_floor: float = DEFAULT_MARGIN_FLOOR,
-        full_info: bool = False,
-        render_mode: str | None = None,
-    ) -> None:
-        self.task = WalkTask(
-            beta=beta,
-            n_legs=n_legs,
-            geometry=geometry,
-            warmup=warmup,
-            window=window,
-            start=start,
-            margin_floor=margin_floor,
-        )
-        if not isinstance(full_info, bool):
-            raise ValueError(f"full_info must be a bool, got {full_info!r}")
-        self.full_info = full_info
+    def __init__(self, *, render_mode: str | None = None, **settings: Any) -> None:
+        """Keywords: the settings of ``creep_env.spec.WalkSpec`` (see Arguments)."""
+        self.task = WalkTask(WalkSpec.from_kwargs(settings, who="CreepingGaitWalk-v0"))
+        self.full_info = self.task.spec.full_info
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode = {render_mode!r}; choose one of "
@@ -473,31 +381,35 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self.render_mode = render_mode
         self.action_space = self.task.action_space()  # type: ignore[assignment]
         self.observation_space = self.task.observation_space()  # type: ignore[assignment]
-        n = self.task.n_legs
-        self._n = n
-        self.t = 0.0
-        self.p = [0.0] * n
-        """Supporting foot: its anchor (x = p - t); swinging foot: its landing x."""
-        self.down = [True] * n
-        self.lift_x = [0.0] * n
-        """Supporting foot: where it lifts off (it lifts at time p - lift_x)."""
-        self.target = [0.0] * n
-        """Where the foot lands after its next (or current) swing."""
-        self.land_t = [0.0] * n
-        self.lift_t = [0.0] * n
-        self.td_t = [0.0] * n
-        self.queue: list[int] = []
-        """Legs (indices) that touched down at this instant and still have to decide."""
-        self.events: list[Event] = []
-        self._cache: tuple[tuple[Any, ...], float] = ((), 0.0)
-        """The last margin computed, keyed by time and support (the anchors change only
-        at a touchdown, which changes the support)."""
-        self._min = math.inf
-        self._score: float | None = None
+        self._n = self.task.n_legs
+        self.state = WalkState(self.task, 1, record=True)
+        """The machine: one row of the compiled step (``walk_kernel``)."""
+        st = self.state
+        self.p, self.down = st.p[0], st.down[0]
+        self.lift_x, self.target = st.lift_x[0], st.target[0]
+        """Supporting foot: its anchor (x = p - t) and lift-off point; every foot: where
+        it lands after its next (or current) swing (views of the state's row)."""
+        self.land_t, self.lift_t, self.td_t = st.land_t[0], st.lift_t[0], st.td_t[0]
+        self._row = np.zeros(1, dtype=np.intp)
+        self._act = np.zeros((1, 2))
         self._done = True
-        self._fell = False
 
     # ------------------------------------------------------------ reset / state
+    @property
+    def t(self) -> float:
+        """The time of this decision point."""
+        return float(self.state.t[0])
+
+    @property
+    def queue(self) -> list[int]:
+        """Legs (indices) that touched down at this instant and still have to decide."""
+        return [i for i in range(self._n) if self.state.pend[0, i]]
+
+    @property
+    def events(self) -> list[Event]:
+        """Every lift-off and touchdown of the episode so far."""
+        return self.state.events(0)
+
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[ObsArray, dict[str, Any]]:
@@ -510,31 +422,11 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         else:
             pos = task.start_positions(self.np_random)
             left = [0.0] * n
-        self.t = 0.0
-        self.events = []
-        self.queue = []
-        self._cache = ((), 0.0)
-        for i in range(n):
-            self.p[i] = pos[i]
-            self.td_t[i] = 0.0
-            self.lift_x[i] = task.lo[i]
-            if left[i] > 0.0:
-                self.down[i] = False
-                self.target[i] = pos[i]
-                self.land_t[i] = left[i]
-                self.lift_t[i] = left[i] - task.swing
-            else:
-                self.down[i] = True
-                self.target[i] = pos[i]
-                self.queue.append(i)
-        self._min = math.inf
-        self._score = None
-        self._done = False
-        self._fell = False
-        if not self.queue:
+        if all(v > 0.0 for v in left):
             raise ValueError("at least one foot must be on the ground at the start")
-        m_now = self._margin(0.0)
-        return self._observation(m_now), self._info(False, m_now)
+        self.state.start(self._row, np.array([pos]), np.array([left]))
+        self._done = False
+        return self.state.obs[0].copy(), self._info(False)
 
     def _check_state(self, options: dict[str, Any]) -> tuple[list[float], list[float]]:
         task, n = self.task, self._n
@@ -558,77 +450,22 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
                 raise ValueError(f"swing_left[{i}] = {left[i]} must be in [0, 1 - beta]")
         return pos, left
 
-    def _margin(self, t: float) -> float:
-        key = (t, *self.down)
-        if key == self._cache[0]:
-            return self._cache[1]
-        task, p, down = self.task, self.p, self.down
-        if task.sides is None:
-            d = task.delta
-            m = longitudinal_margin([(p[i] - t, d[i]) for i in range(self._n) if down[i]])
-        else:
-            m = longitudinal_margin_sides(
-                [p[i] - t for i in task.left if down[i]],
-                [p[i] - t for i in task.right if down[i]],
-                *task.sides,
-            )
-        self._cache = (key, m)
-        return m
-
-    def _observation(self, m: float) -> ObsArray:
-        task, n, t = self.task, self._n, self.t
-        lo, span, swing = task.lo, task.span, task.swing
-        out = [0.0] * task.obs_dim
-        queue = self.queue
-        down, p, td_t, lift_x, target, lift_t = (
-            self.down,
-            self.p,
-            self.td_t,
-            self.lift_x,
-            self.target,
-            self.lift_t,
-        )
-        for i in range(n):
-            if down[i]:
-                u = (p[i] - t - lo[i]) / span[i]
-                out[n + i] = 1.0
-                v = (t - td_t[i]) / span[i]
-                out[4 * n + i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
-                if i not in queue:
-                    w = (lift_x[i] - lo[i]) / span[i]
-                    out[3 * n + i] = 1.0 if w > 1.0 else (w if w > 0.0 else 0.0)
-            else:
-                u = (target[i] - lo[i]) / span[i]
-                v = (t - lift_t[i]) / swing
-                out[2 * n + i] = 1.0 if v > 1.0 else (v if v > 0.0 else 0.0)
-            out[i] = 1.0 if u > 1.0 else (u if u > 0.0 else 0.0)
-        if queue:
-            out[5 * n + queue[0]] = 1.0
-        floor, top = task.margin_floor, task.margin_bound
-        out[6 * n] = top if m > top else (m if m > floor else floor)
-        if self._score is not None:
-            low = self._min
-            out[6 * n + 1] = top if low > top else (low if low > floor else floor)
-        else:
-            out[6 * n + 1] = top
-        frac = t / task.horizon
-        out[6 * n + 2] = 1.0 if frac > 1.0 else frac
-        out[6 * n + 3] = 1.0 if t >= task.warmup else 0.0
-        return np.array(out, dtype=np.float32)
-
-    def _info(self, final: bool, m_now: float) -> dict[str, Any]:
+    def _info(self, final: bool) -> dict[str, Any]:
+        st = self.state
         info: dict[str, Any] = {
-            "time": self.t,
-            "leg": self.queue[0] + 1 if self.queue else 0,
-            "margin": self._min,
-            "margin_now": m_now,
+            "time": float(st.t[0]),
+            "leg": int(st.leg[0]),
+            "margin": float(st.low[0]),
+            "margin_now": float(st.m_now[0]),
             "optimum": self.task.optimum,
-            "fell": self._fell,
+            "fell": bool(st.fell[0]),
         }
         if final or self.full_info:
             info.update(cycle_summary(self.events, self._n, self.task.swing, self.task.delta))
+            if info["gait"] is None:  # a key is a dict or absent (SyncVectorEnv batches it)
+                del info["gait"]
         else:
-            info.update(sequence=None, periodic=False, period=0.0, duty_factor=0.0, gait=None)
+            info.update(sequence=None, periodic=False, period=0.0, duty_factor=0.0)
         return info
 
     # ------------------------------------------------------------------- step
@@ -638,9 +475,17 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         """The deciding leg's lift-off point and landing spot; walk to the next touchdown."""
         if self._done:
             raise gym.error.ResetNeeded("the episode is over: call reset()")
-        k = self.queue[0]
-        lift, land = self.task.decode(k, self.p[k] - self.t, action)
-        return self.step_exact(lift, land)
+        try:
+            a0, a1 = action.tolist() if isinstance(action, np.ndarray) else action
+            a0, a1 = float(a0), float(a1)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must have 2 entries, got {action!r}") from None
+        if not (-math.inf < a0 < math.inf and -math.inf < a1 < math.inf):
+            raise ValueError(f"action {[a0, a1]} is not finite")
+        act = self._act
+        act[0, 0] = a0
+        act[0, 1] = a1
+        return self._step(False)
 
     def step_exact(
         self, lift: float, land: float
@@ -649,111 +494,26 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         at ``land`` (both inside its workspace). The scripted controller's step."""
         if self._done:
             raise gym.error.ResetNeeded("the episode is over: call reset()")
-        task = self.task
-        k = self.queue.pop(0)
-        lo, hi = task.lo[k], task.hi[k]
+        k = self.queue[0]
+        lo, hi = self.task.lo[k], self.task.hi[k]
         if not (lo <= lift <= hi and lo <= land <= hi):
             raise ValueError(
                 f"lift-off {lift} and landing {land} must lie in leg {k + 1}'s workspace "
                 f"[{lo}, {hi}]"
             )
-        self.lift_x[k] = lift
-        self.target[k] = land
-        reward = 0.0
-        if not self.queue:
-            reward = self._advance()
-        m_now = -math.inf if self._fell else self._margin(self.t)
-        obs = self._observation(m_now)
-        return obs, reward, self._done, False, self._info(self._done, m_now)
+        self._act[0, 0], self._act[0, 1] = lift, land
+        return self._step(True)
 
-    def _lift_due(self, until: float) -> None:
-        """Lift every supporting foot (not waiting for its decision) whose lift-off time
-        is at or before ``until``."""
-        t, swing, queue = self.t, self.task.swing, self.queue
-        for i in range(self._n):
-            if self.down[i] and self.p[i] - self.lift_x[i] <= until and i not in queue:
-                self.down[i] = False
-                self.land_t[i] = t + swing
-                self.lift_t[i] = t
-                self.events.append((t, i + 1, 0, self.target[i]))
-
-    def _advance(self) -> float:
-        """Walk from this instant to the next touchdown (or the end); return the reward."""
-        task, n = self.task, self._n
-        tol, warm, floor = EVENT_TOL, task.warmup, task.margin_floor
-        self._lift_due(self.t + tol)  # lift-offs due now (or within the instant)
-        old = 0.0 if self._score is None else self._score
-        lowest = self._min
-        fell = False
-        down, p, lift_x, land_t = self.down, self.p, self.lift_x, self.land_t
-        while True:
-            t = self.t
-            t_end = task.horizon
-            t_next = math.inf
-            for i in range(n):
-                if down[i]:
-                    r = p[i] - lift_x[i]
-                    if r < t_next:
-                        t_next = r
-                elif land_t[i] < t_end:
-                    t_end = land_t[i]
-            if t_next >= t_end - tol:  # within the touchdown's instant: after it
-                t_next = t_end
-            if t_next > t:  # a piece of positive length with constant support
-                if not self._straddles():
-                    fell = True
-                    break
-                if t_next > warm:
-                    # the piece's start; its end only for the last piece: a lift-off at
-                    # the end of the others leaves a subset, whose margin is no larger
-                    m = self._margin(max(t, warm))
-                    if t_next == t_end:
-                        m = min(m, self._margin(t_next))
-                    if m < lowest:
-                        lowest = m
-            self.t = t_next
-            if t_next == t_end:
-                break
-            self._lift_due(t_next)
-        if fell:
-            self._min = -math.inf
-            self._score = floor
-            self._fell = True
-            self._done = True
-            return floor - old
-        self._min = lowest
-        if self.t > warm:
-            self._score = max(lowest, floor)
-        if self.t >= task.horizon:
-            self._done = True
-        else:
-            due = self.t + tol  # touchdowns within the instant land now, placements first
-            for i in range(n):
-                if not self.down[i] and self.land_t[i] <= due:
-                    self.down[i] = True
-                    self.events.append((self.t, i + 1, 1, self.target[i]))
-                    self.p[i] = self.target[i] + self.t
-                    self.td_t[i] = self.t
-                    self.lift_x[i] = task.lo[i]
-                    self.queue.append(i)
-            self._lift_due(due)
-        return (0.0 if self._score is None else self._score) - old
-
-    def _straddles(self) -> bool:
-        down = self.down
-        for i in self.task.left:
-            if down[i]:
-                break
-        else:
-            return False
-        for i in self.task.right:  # noqa: SIM110  (a loop is faster than any() here)
-            if down[i]:
-                return True
-        return False
+    def _step(self, exact: bool) -> tuple[ObsArray, float, bool, bool, dict[str, Any]]:
+        st = self.state
+        st.step(self._act, exact)
+        self._done = done = bool(st.done[0])
+        return st.obs[0].copy(), float(st.reward[0]), done, False, self._info(done)
 
     def score_so_far(self) -> float | None:
         """The floored minimum margin of the scored window so far (None before it)."""
-        return self._score
+        s = float(self.state.score[0])
+        return None if math.isnan(s) else s
 
     # ---------------------------------------------------------------- render
     def render(self) -> NDArray[np.uint8] | None:
@@ -765,6 +525,12 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         from creep_env.envs.walk_render import render_walk
 
         return render_walk(self)
+
+
+_RENDER_ROW = ("render_mode", "str \\| None", "None", '"rgb_array" (top view, like Fig. 3)')
+ARGUMENTS_TABLE = arguments_table(spec=WalkSpec, extra=[_RENDER_ROW])
+"""The walking env's Arguments table (its docstring's, ``docs/walk.md``'s)."""
+with_arguments_table(CreepingGaitWalkEnv, ARGUMENTS_TABLE)
 
 
 # -------------------------------------------------------- scripted controller
@@ -866,27 +632,24 @@ def replay_gait(
     stride: float = 1.0,
     cycles: int = 3,
     geometry: LegGeometry | None = None,
-    margin_floor: float = DEFAULT_MARGIN_FLOOR,
+    margin_floor: float | None = None,
 ) -> ReplayResult:
     """Run ``gait`` for ``cycles`` cycles in the walking env (no warm-up: the controller
     starts on the gait) and return its episode return next to ``stride *
-    min_longitudinal_margin(gait)`` (the formula's exact margin in the env's units)."""
+    min_longitudinal_margin(gait)`` (the formula's exact margin in the env's units).
+    ``margin_floor``: the env's (None: its default)."""
     from creep_env.margins import min_longitudinal_margin
 
-    cycles = _count("cycles", cycles, 1)
+    cycles = count_arg("cycles", cycles, 1)
     L = _finite("stride", stride)
     if not L > 0.0:
         raise GaitError(f"stride = {L} must be > 0")
     beta_env = 1.0 - L * (1.0 - gait.beta[0])
     if not 0.0 < beta_env < 1.0:
         raise GaitError(f"stride {L:g} gives the env a swing outside (0, 1); beta_env = {beta_env}")
+    floor: dict[str, Any] = {} if margin_floor is None else {"margin_floor": margin_floor}
     env = CreepingGaitWalkEnv(
-        beta=beta_env,
-        n_legs=gait.n_legs,
-        geometry=geometry,
-        warmup=0.0,
-        window=cycles * L,
-        margin_floor=margin_floor,
+        beta=beta_env, n_legs=gait.n_legs, geometry=geometry, warmup=0.0, window=cycles * L, **floor
     )
     ctl = GaitController(gait, env.task, L)
     env.reset(options=ctl.start())

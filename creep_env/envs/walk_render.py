@@ -45,9 +45,10 @@ def render_walk(env: Any) -> NDArray[np.uint8]:
             top.plot([x], [y], "o", color=c, ms=11)
         else:
             frac = min(1.0, (t - env.lift_t[i]) / task.swing)
-            top.plot([env.p[i]], [y], "x", color=c, ms=9)
-            top.plot([env.p[i]], [y], "o", mfc="none", mec=c, ms=11)
-            top.text(env.p[i], y + 0.25 * hw, f"{frac:.0%}", ha="center", size=8, color=c)
+            land = env.target[i]  # where the swinging foot will land
+            top.plot([land], [y], "x", color=c, ms=9)
+            top.plot([land], [y], "o", mfc="none", mec=c, ms=11)
+            top.text(land, y + 0.25 * hw, f"{frac:.0%}", ha="center", size=8, color=c)
         top.text(task.lo[i], y + 0.12 * hw, str(i + 1), size=9, color=c)
     hull = convex_hull(supporting)
     if len(hull) >= 3:
