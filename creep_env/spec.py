@@ -29,6 +29,7 @@ from creep_env.geometry import LegGeometry
 __all__ = [
     "DEFAULT_SNAP_TOL",
     "ENCODING_NAMES",
+    "KEY_ACTIONS",
     "PHASE_ACTIONS",
     "REWARD_KINDS",
     "WALK_STARTS",
@@ -54,6 +55,9 @@ ENCODING_NAMES: tuple[str, ...] = ("ordered", "raw")
 PHASE_ACTIONS: tuple[str, ...] = ("clip", "wrap")
 """Values of ``phase_actions=`` (raw encoding): phase actions outside ``[-1, 1]`` are
 clipped, or wrapped (period 2, one cycle)."""
+KEY_ACTIONS: tuple[str, ...] = ("clip", "free")
+"""Values of ``key_actions=`` (ordered encoding): sort keys clipped to ``[-1, 1]`` (keys
+past one face tie there), or free (bounds ``+-999``, no ties from saturation)."""
 
 
 DEFAULT_SNAP_TOL = 1e-6
@@ -102,6 +106,9 @@ class TaskSpec:
     )
     phase_actions: str = _setting(
         "clip", "str", 'raw encoding: "clip" phases to the box, or "wrap" (mod 1)'
+    )
+    key_actions: str = _setting(
+        "clip", "str", 'ordered encoding: "clip" sort keys to the box, or "free" (+-999)'
     )
     full_info: bool = _setting(
         True, "bool", "also the oracle's optima (sequence_optimum; optimum off Table I)"
@@ -319,6 +326,17 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
             "phase_actions",
             f"phase_actions = {spec.phase_actions!r} is for the raw encoding; the ordered one "
             "has no phase actions (leave it 'clip')",
+        )
+    if spec.key_actions not in KEY_ACTIONS:
+        raise SettingError(
+            "key_actions",
+            f"key_actions = {spec.key_actions!r}; choose one of {', '.join(KEY_ACTIONS)}",
+        )
+    if spec.key_actions != "clip" and spec.encoding != "ordered":
+        raise SettingError(
+            "key_actions",
+            f"key_actions = {spec.key_actions!r} is for the ordered encoding; the raw one "
+            "has no sort keys (leave it 'clip')",
         )
     geo = spec.geometry
     if geo is not None and not isinstance(geo, LegGeometry):

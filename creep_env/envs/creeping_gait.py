@@ -100,6 +100,7 @@ class GaitTask:
             self.geometry,
             snap_tol=spec.snap_tol,
             phase_actions=spec.phase_actions,
+            key_actions=spec.key_actions,
         )
         self._crawl_form = _table_i_forms()["1423"]
         self.closed_form = self.eq38_fits(self.beta_high)

@@ -16,6 +16,14 @@ separate parts of the action.
   1 - beta)``, i.e. weights ``(1/2, 0, 1/2, 0)``: actions ``(0, -1, 0, -1)``.
   Needs ``beta >= 1 - 1/n`` (below it no creeping gait exists).
 * ``a[2n-1 : 3n-1]`` are placements, one per leg (see below).
+* ``key_actions="free"`` reads the sort keys without saturation: their bounds become
+  ``+-KEY_FREE_BOUND`` (999; stable-baselines3 needs finite bounds) and the decoder
+  divides them by it, so only their order matters and a Gaussian sample past ``+-1``
+  still orders the legs by its value. With the default ``"clip"`` keys past one face
+  all sit on it and tie, and the tie rule (leg number) orders them. The decoded gait
+  of a free action ``a`` is the clipped encoding's gait of ``a`` with the keys divided
+  by 999, so no gait is added or removed; a uniform draw orders the legs uniformly at
+  random either way.
 
 ``"raw"`` (``d = 2n - 1``): the action is the gait formula itself.
 
@@ -62,12 +70,19 @@ from numpy.typing import ArrayLike, NDArray
 
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
-from creep_env.spec import DEFAULT_SNAP_TOL, PHASE_ACTIONS, check_n_legs, check_snap_tol
+from creep_env.spec import (
+    DEFAULT_SNAP_TOL,
+    KEY_ACTIONS,
+    PHASE_ACTIONS,
+    check_n_legs,
+    check_snap_tol,
+)
 
 __all__ = [
     "DEFAULT_SNAP_TOL",
     "ENCODINGS",
     "PHASE_WRAP_BOUND",
+    "KEY_FREE_BOUND",
     "Encoding",
     "OrderedEncoding",
     "RawEncoding",
@@ -264,10 +279,62 @@ class Encoding(ABC):
         return beta
 
 
+KEY_FREE_BOUND = 999.0
+"""Ordered encoding with ``key_actions="free"``: bound of the sort-key actions."""
+
+
 class OrderedEncoding(Encoding):
-    """Order (n-1 sort keys), timing (n gap weights), placements (n); see the module."""
+    """Order (n-1 sort keys), timing (n gap weights), placements (n); see the module.
+
+    ``key_actions="free"``: the sort keys' bounds are ``+-KEY_FREE_BOUND`` and they are
+    divided by it (no ties at the faces of ``[-1, 1]``); the rest is clipped as before.
+    """
 
     name = "ordered"
+
+    def __init__(self, n_legs: int, geometry: LegGeometry, key_actions: str = "clip") -> None:
+        if key_actions not in KEY_ACTIONS:
+            raise ValueError(
+                f"key_actions = {key_actions!r}; choose one of {', '.join(KEY_ACTIONS)}"
+            )
+        self.key_actions = key_actions
+        super().__init__(n_legs, geometry)
+        if key_actions == "free":
+            k = n_legs - 1
+            low = np.array([-KEY_FREE_BOUND] * k + [-1.0] * (2 * n_legs), dtype=np.float32)
+            self.action_space = spaces.Box(low, -low, dtype=np.float32)
+
+    def clean(self, action: Any) -> list[float]:
+        """As ``Encoding.clean``; with ``key_actions="free"`` the keys are clipped to
+        ``+-KEY_FREE_BOUND`` and divided by it."""
+        if self.key_actions == "clip":
+            return super().clean(action)
+        try:
+            a = np.array(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must be an array of numbers, got {action!r}") from None
+        out: list[float] = self.clean_batch(a.reshape(1, -1) if a.ndim == 1 else a)[0].tolist()
+        return out
+
+    def clean_batch(self, actions: ArrayLike) -> FloatArray:
+        """As ``Encoding.clean_batch``, keys scaled with ``key_actions="free"``."""
+        a = super().clean_batch(actions) if self.key_actions == "clip" else self._free(actions)
+        return a
+
+    def _free(self, actions: ArrayLike) -> FloatArray:
+        a = np.array(actions, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] != self.dim:
+            raise ValueError(
+                f"action must have shape ({self.dim},), got {np.shape(actions)} "
+                f"({self.name} encoding, {self.n_legs} legs)"
+            )
+        if not np.isfinite(a).all():
+            raise ValueError("actions have non-finite entries")
+        k = self.n_legs - 1
+        np.clip(a[:, :k], -KEY_FREE_BOUND, KEY_FREE_BOUND, out=a[:, :k])
+        a[:, :k] /= KEY_FREE_BOUND
+        np.clip(a[:, k:], -1.0, 1.0, out=a[:, k:])
+        return a
 
     def _dim(self) -> int:
         return 3 * self.n_legs - 1
@@ -561,6 +628,7 @@ def make_encoding(
     *,
     snap_tol: float = DEFAULT_SNAP_TOL,
     phase_actions: str = "clip",
+    key_actions: str = "clip",
 ) -> Encoding:
     """The encoding called ``name`` ("ordered" or "raw") for ``n_legs`` legs.
 
@@ -571,19 +639,26 @@ def make_encoding(
         snap_tol: raw encoding only: snap tolerance in cycles (see the module).
         phase_actions: raw encoding only: "clip" the phase actions to the box, or
             "wrap" them modulo the cycle (see ``RawEncoding``).
+        key_actions: ordered encoding only: "clip" the sort keys to the box, or read
+            them "free" (see ``OrderedEncoding``).
     """
     if name not in ENCODINGS:
         raise ValueError(f"unknown encoding {name!r}; choose one of {', '.join(ENCODINGS)}")
     check_n_legs(n_legs)
     geo = LegGeometry.default(n_legs) if geometry is None else geometry
     if name == "raw":
+        if key_actions != "clip":
+            raise ValueError(
+                f"key_actions = {key_actions!r} is for the ordered encoding; the raw one "
+                "has no sort keys (leave it 'clip')"
+            )
         return RawEncoding(n_legs, geo, snap_tol, phase_actions)
     if phase_actions != "clip":
         raise ValueError(
             f"phase_actions = {phase_actions!r} is for the raw encoding; the ordered one "
             "has no phase actions (leave it 'clip')"
         )
-    return OrderedEncoding(n_legs, geo)
+    return OrderedEncoding(n_legs, geo, key_actions)
 
 
 def sequence_legs_batch(phi: FloatArray) -> NDArray[np.intp]:

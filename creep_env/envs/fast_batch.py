@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from creep_env.batch import batch_min_longitudinal_margin
-from creep_env.envs.encodings import OrderedEncoding, sequence_legs_batch
+from creep_env.envs.encodings import KEY_FREE_BOUND, OrderedEncoding, sequence_legs_batch
 from creep_env.envs.fast import ORDERED_MIN_SWING
 
 __all__ = ["OrderedBatchEvaluator"]
@@ -96,6 +96,7 @@ class OrderedBatchEvaluator:
         self.encoding = encoding
         self.n = n = encoding.n_legs
         self.dim = encoding.dim
+        self._free_keys = encoding.key_actions == "free"
         self._lo = encoding.placement_lo[:, None]
         self._span = encoding.placement_span[:, None]
         self._buf: _Buffers | None = None
@@ -125,6 +126,10 @@ class OrderedBatchEvaluator:
         # a sum is finite only if every term is (a false alarm on overflow is re-checked)
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             raise ValueError("actions have non-finite entries")
+        if self._free_keys:  # key_actions="free": the encoding's clean_batch, column-wise
+            k = self.n - 1
+            np.clip(a[:k], -KEY_FREE_BOUND, KEY_FREE_BOUND, out=a[:k])
+            a[:k] /= KEY_FREE_BOUND
         np.clip(a, -1.0, 1.0, out=a)
         return a
 
