@@ -73,7 +73,7 @@ def _f(default: Any, doc: str, **checks: Any) -> Any:
 EncodingName = Literal["ordered", "raw"]
 ENV_ID = "creep_env/CreepingGait-v0"
 """The environment whose settings ``creep_env.spec.TaskSpec`` checks."""
-_ENV_KEYS = ("beta", "beta_range", "encoding", "n_legs")
+_ENV_KEYS = ("beta", "beta_range", "encoding", "n_legs", "geometry")
 """Settings with their own key in the env section (the others go in env.kwargs)."""
 Algo = Literal["ppo", "a2c", "td3", "sac", "random", "cma", "oracle"]
 RL_ALGOS: tuple[str, ...] = ("ppo", "a2c", "td3", "sac")
@@ -96,8 +96,13 @@ class EnvConfig:
     )
     encoding: EncodingName = _f("ordered", "Action encoding: 'ordered' or 'raw'.")  # noqa: RUF009  (a field() with docs)
     n_legs: int = _f(4, "Number of legs (even, 4 to MAX_LEGS = 8).")
+    geometry: dict[str, Any] | None = _f(  # noqa: RUF009  (a field() with docs)
+        None,
+        "Body (LegGeometry): {hip_x: [one per leg], reach: r or [one per leg], "
+        "half_width: h}; null: LegGeometry.default(n_legs).",
+    )
     kwargs: dict[str, Any] = _f(  # noqa: RUF009  (a field() with docs)
-        {}, "Further keywords passed to gym.make (geometry, margin options)."
+        {}, "Further keywords passed to gym.make (margin options, key_actions, ...)."
     )
 
 
@@ -138,6 +143,9 @@ class PPOConfig:
         -1, "gSDE: resample the noise matrix every k steps (-1: per rollout).", ge=-1
     )
     squash_output: bool = _f(False, "gSDE only: squash actions with tanh (else clipped).")
+    bounded_mean: bool = _f(
+        False, "The Gaussian's mean is tanh-bounded to [-1, 1] (samples still clipped)."
+    )
 
 
 @dataclass
@@ -253,6 +261,10 @@ class ExperimentConfig:
             kw["beta_range"] = tuple(self.env.beta_range)
         else:
             kw["beta"] = self.env.beta
+        if self.env.geometry is not None:
+            from creep_env.geometry import LegGeometry
+
+            kw["geometry"] = LegGeometry.from_dict(self.env.geometry)
         kw.update(self.env.kwargs)
         return kw
 
@@ -453,12 +465,22 @@ def _build(cls: type[Any], data: Mapping[str, Any], prefix: str, source: str) ->
 def _check_env(cfg: ExperimentConfig, source: str) -> None:
     """The env section, checked by the environment's own ``TaskSpec`` (its ranges are
     written there only); the error names the key of the setting at fault."""
+    from creep_env.gait import GaitError
     from creep_env.spec import SettingError, TaskSpec
 
+    if "geometry" in cfg.env.kwargs:
+        raise ConfigError(
+            f"{_where('env.kwargs.geometry', source)}: give the body as env.geometry "
+            "({hip_x: [...], reach: ..., half_width: ...})"
+        )
+    try:
+        kwargs = cfg.env_kwargs()
+    except GaitError as exc:
+        raise ConfigError(f"{_where('env.geometry', source)}: {exc}") from None
     if cfg.env.id != ENV_ID:
         return  # another environment checks its own keywords when it is made
     try:
-        TaskSpec.from_kwargs(cfg.env_kwargs(), who="env")
+        TaskSpec.from_kwargs(kwargs, who="env")
     except SettingError as exc:
         key = exc.setting.partition("[")[0]
         if key == "beta" and cfg.env.beta_range is not None:
@@ -520,6 +542,11 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(
             f"{_where('ppo.squash_output', source)}: needs ppo.use_sde: true (SB3 squashes "
             "only gSDE policies)"
+        )
+    if cfg.ppo.bounded_mean and cfg.ppo.use_sde:
+        raise ConfigError(
+            f"{_where('ppo.bounded_mean', source)}: is for the plain Gaussian policy, not "
+            "with ppo.use_sde: true"
         )
     if not _NAME_RE.match(cfg.name):
         raise ConfigError(

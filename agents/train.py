@@ -128,6 +128,15 @@ def _policy_kwargs(cfg: ExperimentConfig) -> dict[str, Any]:
     }
 
 
+def _policy(cfg: ExperimentConfig) -> Any:
+    """SB3's "MlpPolicy", or ``agents.policies.BoundedMeanPolicy`` (``ppo.bounded_mean``)."""
+    if not cfg.ppo.bounded_mean:
+        return "MlpPolicy"
+    from agents.policies import BoundedMeanPolicy
+
+    return BoundedMeanPolicy
+
+
 def _schedule(value: float, kind: str) -> Any:
     from stable_baselines3.common.utils import LinearSchedule
 
@@ -169,7 +178,7 @@ def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
 
     p = cfg.ppo
     return A2C(
-        "MlpPolicy",
+        _policy(cfg),
         venv,
         learning_rate=_schedule(p.learning_rate, p.lr_schedule),
         n_steps=p.n_steps,
@@ -235,7 +244,7 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
         return _build_off_policy(cfg, venv, tb_dir)
     p = cfg.ppo
     return PPO(
-        "MlpPolicy",
+        _policy(cfg),
         venv,
         learning_rate=_schedule(p.learning_rate, p.lr_schedule),
         n_steps=p.n_steps,

@@ -24,9 +24,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from creep_env.gait import COORD_LIMIT, GaitError, check_leg_count, check_numbers
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["LegGeometry"]
+from creep_env.gait import COORD_LIMIT, EVENT_TOL, GaitError, check_leg_count, check_numbers
+
+__all__ = ["LegGeometry", "regular_min_clearance"]
 
 
 @dataclass(frozen=True, slots=True, init=False)
@@ -85,6 +88,19 @@ class LegGeometry:
         i = leg - 1
         return self.hip_x[i] - self.reach[i], self.hip_x[i] + self.reach[i]
 
+    def same_side_overlap(self) -> tuple[int, int] | None:
+        """The first same-side pair of legs ``(front, hind)`` whose workspaces overlap
+        along x (the hind one reaches ahead of the front one's rear end), or None.
+
+        Where none overlap, no gait whose feet stay in their workspaces can interfere
+        (Eq. 50-51); where some do, interference depends on the gait
+        (``regular_min_clearance``)."""
+        n = self.n_legs
+        for leg in range(1, n - 1):
+            if self.workspace(leg + 2)[1] > self.workspace(leg)[0]:
+                return leg, leg + 2
+        return None
+
     def delta(self) -> tuple[float, ...]:
         """Lateral foot positions (Eq. 23): +half_width left (odd), -half_width right."""
         return tuple(
@@ -115,3 +131,33 @@ class LegGeometry:
         if missing:
             raise GaitError(f"geometry is missing key(s) {', '.join(missing)}")
         return cls(data["hip_x"], data["reach"], data.get("half_width", 0.25))
+
+
+def regular_min_clearance(beta: ArrayLike, gamma: ArrayLike, phi: ArrayLike) -> NDArray[np.float64]:
+    """Smallest ``x_front - x_hind`` of two same-side feet on the ground at once (Eq.
+    50-51), over the cycle, of regular gaits given as arrays ``(B,)`` or ``(B, n)`` of
+    duty factors and ``(B, n)`` placements and phases; ``inf`` where no such pair is ever
+    down together. Negative: a hind foot is ahead of the foot in front of it.
+
+    Closed form (a regular gait's feet all move back at one stride per cycle): for legs
+    ``i`` ahead of ``j`` on one side and ``e = (phi_j - phi_i) mod 1``, the clearance is
+    ``gamma_i - gamma_j - e`` while ``j`` is down during ``i``'s stance (``e <= beta``),
+    and ``gamma_i - gamma_j + 1 - e`` while ``i`` touches down during ``j``'s (``e >= 1 -
+    beta``); events within ``EVENT_TOL`` count as simultaneous, as in
+    ``creep_env.margins.interference`` (which it equals on regular gaits, tested).
+    """
+    g = np.asarray(gamma, dtype=np.float64)
+    p = np.asarray(phi, dtype=np.float64)
+    b = np.asarray(beta, dtype=np.float64)
+    b = b[:, 0] if b.ndim == 2 else np.broadcast_to(b, g.shape[:1])
+    n = g.shape[1]
+    out = np.full(g.shape[0], np.inf)
+    for i in range(n):
+        for j in range(i + 2, n, 2):
+            e = p[:, j] - p[:, i]
+            e = e - np.floor(e)
+            gap = g[:, i] - g[:, j]
+            first = np.where(e <= b + EVENT_TOL, gap - e, np.inf)
+            second = np.where(e >= 1.0 - b - EVENT_TOL, gap + 1.0 - e, np.inf)
+            np.minimum(out, np.minimum(first, second), out=out)
+    return out

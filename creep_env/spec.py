@@ -209,7 +209,10 @@ def check_n_legs(n_legs: Any) -> int:
 
 def check_geometry(geometry: LegGeometry, beta_max: float) -> None:
     """Raise ``ValueError`` unless every stroke of length ``beta_max`` fits its workspace
-    and same-side neighbours' workspaces are disjoint along x (no interference)."""
+    and each same-side hind leg's workspace lies behind the one ahead of it (neither end
+    further forward). Same-side workspaces may overlap: the environments then check Eq.
+    50-51 for each gait and declare an interfering gait infeasible (margin ``-inf``), as
+    the oracle's interference rows do (``LegGeometry.same_side_overlap``)."""
     n = geometry.n_legs
     for leg in range(1, n + 1):
         lo, hi = geometry.workspace(leg)
@@ -220,14 +223,12 @@ def check_geometry(geometry: LegGeometry, beta_max: float) -> None:
                 f"beta = {beta_max} strides; use a geometry with reach >= beta/2",
             )
     for leg in range(1, n - 1):
-        front_lo = geometry.workspace(leg)[0]
-        hind_hi = geometry.workspace(leg + 2)[1]
-        if hind_hi > front_lo:
+        (f_lo, f_hi), (h_lo, h_hi) = geometry.workspace(leg), geometry.workspace(leg + 2)
+        if h_lo > f_lo or h_hi > f_hi:
             raise SettingError(
                 "geometry",
-                f"workspaces of legs {leg} and {leg + 2} (same side) overlap along x "
-                f"({hind_hi} > {front_lo}); the feet could interfere (Eq. 50-51): use "
-                "disjoint workspaces",
+                f"leg {leg + 2}'s workspace [{h_lo}, {h_hi}] reaches ahead of leg {leg}'s "
+                f"[{f_lo}, {f_hi}] (same side); legs are numbered front to rear",
             )
 
 

@@ -13,7 +13,8 @@ from numpy.typing import NDArray
 
 from creep_env.envs.encodings import Encoding, OrderedEncoding, make_encoding
 from creep_env.envs.fast import Evaluator, OrderedEvaluator
-from creep_env.gait import GaitFormula, gait_name, sequence_string
+from creep_env.gait import EVENT_TOL, GaitFormula, gait_name, sequence_string
+from creep_env.geometry import regular_min_clearance
 from creep_env.spec import (
     RewardKind,
     TaskSpec,
@@ -91,6 +92,9 @@ class GaitTask:
         self.geometry = spec.leg_geometry
         self.full_info = spec.full_info
         self.static_info = spec.static_info
+        self.check_interference = self.geometry.same_side_overlap() is not None
+        """Same-side workspaces overlap: each gait is checked for Eq. 50-51 and an
+        interfering one is infeasible (margin ``-inf``, ``info["interference"]``)."""
         self.want_static = spec.static_info or spec.reward == "static"
         """Whether each step computes the static margin (a convex hull per phase end)."""
         self.encoding_name = spec.encoding
@@ -335,8 +339,12 @@ class GaitTask:
         seq: str,
         delta: list[float] | None = None,
     ) -> tuple[float, dict[str, Any]]:
+        interferes = self.check_interference and self.interferes(beta, gamma, phi)
+        if interferes:  # infeasible (Eq. 50-51), as in the oracle
+            m_long = -math.inf
+            m_static = None if m_static is None else -math.inf
         margin = m_static if self._static_reward and m_static is not None else m_long
-        if self._continued and margin == -math.inf:
+        if self._continued and margin == -math.inf and not interferes:
             from creep_env.continuation import min_longitudinal_margin_continued
 
             d = self._delta if delta is None else delta
@@ -371,7 +379,7 @@ class GaitTask:
             "gait_name": s[0],
             "creeping": creeping,
             "singular": singular,
-            "interference": False,
+            "interference": interferes,
             "margin_longitudinal": m_long if _isfinite(m_long) else None,
             "margin_static": None if m_static is None or not _isfinite(m_static) else m_static,
             "floored": floored,
@@ -381,6 +389,13 @@ class GaitTask:
             "regret": None if regret_base is None else regret_base - reward,
         }
         return reward, info
+
+    @staticmethod
+    def interferes(beta: float, gamma: list[float], phi: list[float]) -> bool:
+        """Whether a hind foot of the regular gait is ever ahead of the foot in front of
+        it on its side (Eq. 50-51, ``creep_env.geometry.regular_min_clearance``)."""
+        c = regular_min_clearance(np.array([beta]), np.array([gamma]), np.array([phi]))
+        return bool(c[0] < -EVENT_TOL)
 
     def evaluate_gait(self, gait: GaitFormula) -> tuple[float, dict[str, Any]]:
         """Reward and info of a regular ``GaitFormula`` (as the encoding decodes it)."""
@@ -409,8 +424,9 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     A ``Box(-1, 1, (d,), float32)``; see ``creep_env.envs.encodings`` for the formulas.
     Actions outside the box are clipped; a non-finite entry raises ``ValueError``.
-    Every leg's stroke stays in its own workspace of the ``LegGeometry`` (disjoint along
-    x), so feet never interfere (Eq. 50-51).
+    Every leg's stroke stays in its own workspace of the ``LegGeometry``; where same-side
+    workspaces are disjoint along x (the default bodies) feet never interfere (Eq.
+    50-51), where they overlap a gait that interferes is infeasible (margin ``-inf``).
 
     ``encoding="ordered"``, d = 3n - 1 (n = 4 shown; creeping by construction):
 
@@ -491,8 +507,9 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     * ``sequence``: footfall sequence in the Table I convention, e.g. "1423".
     * ``gait_name``: "crawl" for 1423, else the sequence.
     * ``creeping``, ``singular``: Def. 5 flags of the gait.
-    * ``interference``: Eq. 50-51 violated; always False, by construction (same-side
-      workspaces are checked to be disjoint at construction).
+    * ``interference``: Eq. 50-51 violated: False by construction where same-side
+      workspaces are disjoint; where they overlap each gait is checked and an
+      interfering one gets margin ``-inf`` (the reward floor), as in the oracle.
     * ``margin_longitudinal``: minimum longitudinal margin; None for ``-inf``.
     * ``margin_static``: minimum static margin (Def. 4); None for ``-inf`` or when not
       computed: it is computed for ``reward="static"`` or with ``static_info=True``

@@ -81,8 +81,8 @@ from creep_env.spec import (
 __all__ = [
     "DEFAULT_SNAP_TOL",
     "ENCODINGS",
-    "PHASE_WRAP_BOUND",
     "KEY_FREE_BOUND",
+    "PHASE_WRAP_BOUND",
     "Encoding",
     "OrderedEncoding",
     "RawEncoding",

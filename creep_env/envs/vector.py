@@ -66,7 +66,8 @@ from creep_env.continuation import continue_margins
 from creep_env.envs.creeping_gait import GaitTask
 from creep_env.envs.encodings import OrderedEncoding, sequence_legs_batch
 from creep_env.envs.fast_batch import OrderedBatchEvaluator
-from creep_env.gait import GaitFormula
+from creep_env.gait import EVENT_TOL, GaitFormula
+from creep_env.geometry import regular_min_clearance
 from creep_env.margins import min_static_margin
 from creep_env.spec import TaskSpec
 
@@ -237,6 +238,11 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             b, g, d, p = self.encoding.decode_batch(actions, beta)
             m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)
             seq_legs = sequence_legs_batch(p)
+        bad = None
+        if task.check_interference:  # overlapping workspaces: Eq. 50-51 per gait
+            b, g, d, p = self.encoding.decode_batch(actions, beta)
+            bad = regular_min_clearance(b, g, p) < -EVENT_TOL
+            m_long = np.where(bad, -np.inf, m_long)
         final: dict[str, Any] = {"beta": beta, "margin_longitudinal": m_long}
         gaits: list[GaitFormula] | None = None
         if slow:
@@ -249,6 +255,9 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
             margin = continue_margins(m_long, b, g, d, p)
         else:
             margin = m_long
+        if bad is not None:
+            margin = np.where(bad, -np.inf, margin)
+            final["interference"] = bad
         floored = ~(margin >= task.margin_floor)
         reward = np.maximum(margin, task.margin_floor)
         if task.scale != 1.0:
