@@ -142,7 +142,7 @@ def test_mujoco_id_check_env() -> None:
         ({"stride_length": -1.0}, "must be > 0"),
         ({"geometry": LegGeometry.default(6)}, "geometry has 6 legs"),
         ({"geometry": LegGeometry([0.5, 0.5, -0.5, -0.5], 0.4)}, "shorter than the stroke"),
-        ({"geometry": LegGeometry([0.3, 0.3, -0.3, -0.3], 0.5)}, "overlap along x"),
+        ({"geometry": LegGeometry([0.0, 0.0, 0.5, 0.5], 1.0)}, "reaches ahead"),
         ({"geometry": "default"}, "must be a LegGeometry"),
         ({"encoding": "raw", "snap_tol": -1e-6}, "snap_tol"),
         ({"full_info": 1}, "full_info must be a bool"),

@@ -24,9 +24,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from agents.evaluate import oracle_best
 from creep_env.envs.encodings import make_encoding
 from creep_env.envs.fast_batch import OrderedBatchEvaluator
-from agents.evaluate import oracle_best
 from creep_env.geometry import LegGeometry
 
 BETAS = (0.85, 0.90, 0.95)
