@@ -194,6 +194,11 @@ def run_baseline(
     """
     if cfg.algo in RL_ALGOS:
         raise RunError(f"config algo is {cfg.algo!r}; use `creep train`")
+    if cfg.walking:
+        raise RunError(
+            "the baselines search gait formulas; the walking env's baselines are "
+            "results/walk/baselines.py"
+        )
     check_runnable(cfg)
     run = Path(run_dir)
     if is_finished(run):

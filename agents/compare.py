@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from agents.config import WALK_ENV_ID
 from agents.runs import RunError, atomic_write_json, atomic_write_text, find_runs, read_curve
 
 __all__ = ["GroupSummary", "compare_runs", "load_run", "summarise"]
@@ -57,7 +58,9 @@ class RunRecord:
             beta = f"[{lo:g}, {hi:g}]"
         else:
             beta = f"{env['beta']:g}"
-        return (self.config["name"], self.variant, self.config["algo"], env["encoding"], beta)
+        walking = env.get("id") == WALK_ENV_ID  # no encoding: the agent places the feet
+        encoding = "walk" if walking else env["encoding"]
+        return (self.config["name"], self.variant, self.config["algo"], encoding, beta)
 
 
 GroupKey = tuple[str, str, str, str, str]
@@ -498,11 +501,11 @@ def write_run_tables(runs: Sequence[RunRecord], out_dir: Path) -> None:
     for r in sorted(runs, key=lambda r: (r.group_key, int(r.config["seed"]))):
         key = [*r.group_key[:1], r.variant, *r.group_key[2:], int(r.config["seed"])]
         ev = r.evaluation
+        gait = ev["points"][0]["gait"] or {"phi": [], "gamma": []}  # walking: maybe no cycle
         run_rows.append(
             [*key, int(ev["success"]), ev["ratio_min"], "/".join(ev["sequences"]),
              ev.get("steps_to_success"), ev.get("wall_to_success"), ev["env_steps"],
-             ev["wall_time"], _joined(ev["points"][0]["gait"]["phi"]),
-             _joined(ev["points"][0]["gait"]["gamma"]), str(r.run_dir)]
+             ev["wall_time"], _joined(gait["phi"]), _joined(gait["gamma"]), str(r.run_dir)]
         )  # fmt: skip
         for row in r.curve:
             curve_rows.append([*key, row["env_steps"], row["wall_time"], row["ratio_min"]])

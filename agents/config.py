@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 __all__ = [
+    "WALK_ENV_ID",
     "BaselineConfig",
     "ConfigError",
     "EnvConfig",
@@ -73,6 +74,10 @@ def _f(default: Any, doc: str, **checks: Any) -> Any:
 EncodingName = Literal["ordered", "raw"]
 ENV_ID = "creep_env/CreepingGait-v0"
 """The environment whose settings ``creep_env.spec.TaskSpec`` checks."""
+WALK_ENV_ID = "creep_env/CreepingGaitWalk-v0"
+"""The walking env (``docs/walk.md``): settings checked by ``creep_env.spec.WalkSpec``
+(``env.beta``, ``env.n_legs`` and ``env.kwargs``; no ``encoding``), trained by
+``creep train`` and evaluated by ``agents.walk``."""
 _ENV_KEYS = ("beta", "beta_range", "encoding", "n_legs", "geometry")
 """Settings with their own key in the env section (the others go in env.kwargs)."""
 Algo = Literal["ppo", "a2c", "td3", "sac", "random", "cma", "oracle"]
@@ -254,9 +259,16 @@ class ExperimentConfig:
         assert self.env.beta is not None
         return [self.env.beta]
 
+    @property
+    def walking(self) -> bool:
+        """Whether the environment is the walking env (``WALK_ENV_ID``)."""
+        return self.env.id == WALK_ENV_ID
+
     def env_kwargs(self) -> dict[str, Any]:
         """Keywords for ``gym.make`` / ``gym.make_vec``."""
-        kw: dict[str, Any] = {"encoding": self.env.encoding, "n_legs": self.env.n_legs}
+        kw: dict[str, Any] = {"n_legs": self.env.n_legs}
+        if not self.walking:  # the walking env has no encoding and one duty factor
+            kw["encoding"] = self.env.encoding
         if self.env.beta_range is not None:
             kw["beta_range"] = tuple(self.env.beta_range)
         else:
@@ -466,7 +478,7 @@ def _check_env(cfg: ExperimentConfig, source: str) -> None:
     """The env section, checked by the environment's own ``TaskSpec`` (its ranges are
     written there only); the error names the key of the setting at fault."""
     from creep_env.gait import GaitError
-    from creep_env.spec import SettingError, TaskSpec
+    from creep_env.spec import SettingError, TaskSpec, WalkSpec
 
     if "geometry" in cfg.env.kwargs:
         raise ConfigError(
@@ -477,10 +489,17 @@ def _check_env(cfg: ExperimentConfig, source: str) -> None:
         kwargs = cfg.env_kwargs()
     except GaitError as exc:
         raise ConfigError(f"{_where('env.geometry', source)}: {exc}") from None
-    if cfg.env.id != ENV_ID:
+    if cfg.env.id not in (ENV_ID, WALK_ENV_ID):
         return  # another environment checks its own keywords when it is made
+    if cfg.walking and (cfg.env.beta_range is not None or cfg.eval.betas is not None):
+        key = "env.beta_range" if cfg.env.beta_range is not None else "eval.betas"
+        raise ConfigError(
+            f"{_where(key, source)}: the walking env has one duty factor, env.beta, "
+            "and is evaluated there"
+        )
     try:
-        TaskSpec.from_kwargs(kwargs, who="env")
+        spec = WalkSpec if cfg.walking else TaskSpec
+        spec.from_kwargs(kwargs, who="env")
     except SettingError as exc:
         key = exc.setting.partition("[")[0]
         if key == "beta" and cfg.env.beta_range is not None:

@@ -47,6 +47,7 @@ from typing import Any, cast
 
 import numpy as np
 
+from agents import walk
 from agents.config import (
     OFF_POLICY_ALGOS,
     RL_ALGOS,
@@ -105,10 +106,15 @@ def make_vec_env(cfg: ExperimentConfig, n_envs: int | None = None) -> Any:
         n = n_envs
     else:
         n = cfg.offpolicy.n_envs if cfg.algo in OFF_POLICY_ALGOS else cfg.ppo.n_envs
+    if cfg.walking:
+        from creep_env.envs.walk_sb3 import CreepingGaitWalkSB3VecEnv
+
+        walking = CreepingGaitWalkSB3VecEnv(num_envs=n, **cfg.env_kwargs())
+        return ScaledReward(walking, cfg.ppo.reward_scale)
     if cfg.env.id != "creep_env/CreepingGait-v0":
         raise RunError(
             f"env.id {cfg.env.id!r}: {cfg.algo} here runs on the batched "
-            "creep_env/CreepingGait-v0 only"
+            "creep_env/CreepingGait-v0 or creep_env/CreepingGaitWalk-v0 only"
         )
     base = CreepingGaitSB3VecEnv(num_envs=n, **cfg.env_kwargs())
     return ScaledReward(base, cfg.ppo.reward_scale)
@@ -390,7 +396,10 @@ def _make_callback(
         def _log_row(self) -> None:
             venv: Any = self.training_env
             mean = venv.take_reward_mean()
-            row = curve_point(PolicySource(self.model), venv.unwrapped.venv.task, betas, cfg)
+            if cfg.walking:
+                row = walk.curve_point(self.model, cfg)
+            else:
+                row = curve_point(PolicySource(self.model), venv.unwrapped.venv.task, betas, cfg)
             row.update(env_steps=self.num_timesteps, wall_time=round(self._wall(), 3))
             row["train_reward_mean"] = "" if math.isnan(mean) else mean
             log.append(row)
@@ -404,7 +413,8 @@ def _make_callback(
                 "torch_rng": torch.get_rng_state(),
                 "numpy_rng": np.random.get_state(),  # noqa: NPY002  (SB3 shuffles with it)
                 "env_rng": venv.np_random.bit_generator.state,
-                "env_beta": None if venv._beta is None else venv._beta.copy(),
+                "env_beta": None if getattr(venv, "_beta", None) is None else venv._beta.copy(),
+                "env_state": venv.get_state() if cfg.walking else None,
                 "last_obs": self.model._last_obs,
                 "last_episode_starts": self.model._last_episode_starts,
             }
@@ -449,7 +459,10 @@ def _restore(model: Any, venv: Any, ckpt: Path, seed: int) -> None:
     inner = venv.unwrapped.venv
     inner.reset(seed=seed)  # creates the generator, then restore its state
     inner.np_random.bit_generator.state = aux["env_rng"]
-    inner._beta = aux["env_beta"]
+    if aux.get("env_state") is not None:
+        inner.set_state(aux["env_state"])  # the walking machines, mid-episode
+    else:
+        inner._beta = aux["env_beta"]
     model._last_obs = aux["last_obs"]
     model._last_episode_starts = aux["last_episode_starts"]
 
@@ -553,6 +566,15 @@ def _train_locked(
     atomic_write_bytes(run / "model.zip", buf.getvalue())
     wall = state["wall_offset"] + time.perf_counter() - state["t0"]
     venv.close()
+    if cfg.walking:
+        return walk.final_evaluation(
+            cfg,
+            run,
+            model,
+            env_steps=int(model.num_timesteps),
+            wall_time=wall,
+            first_success=state["first_success"],
+        )
     return final_evaluation(
         cfg,
         run,

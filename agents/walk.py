@@ -1,65 +1,67 @@
-"""PPO on ``creep_env/CreepingGaitWalk-v0`` (walking step by step), and its evaluation.
+"""Evaluation on ``creep_env/CreepingGaitWalk-v0`` (walking step by step): the walking
+env's side of ``creep train`` / ``creep evaluate`` / ``creep compare``.
 
-``creep train`` runs the gait-design env only; this module is the walking env's path,
-driven by ``configs/walk/ppo_walk.yaml``::
+A walking config is an ``ExperimentConfig`` with ``env.id:
+creep_env/CreepingGaitWalk-v0`` (``configs/ppo_walk.yaml``); ``agents.train`` trains it
+like any other (run folder, checkpoints, resume) and calls ``curve_point`` for the
+learning curve and ``final_evaluation`` at the end.
 
-    python -m agents.walk train --config configs/walk/ppo_walk.yaml --seed 0 --beta 0.95 \
-        --out runs/walk/b95_s0
-    python -m agents.walk evaluate runs/walk/b95_s0
-    python -m agents.walk random --beta 0.95          # the random-policy baseline
-
-A run folder gets ``config.json``, ``curve.csv`` (steps, seconds, training return,
-share of training episodes that did not fall, and the deterministic policy's return,
-sequence and periodicity from the evaluation start), ``model.zip`` and
-``evaluation.json``. The evaluation runs the deterministic policy from the centre start
-and from 16 seeded random starts in the single env; ``evaluation.json`` has the keys of
-``creep evaluate`` (``sequences``: the steady cycle's sequence per episode,
-``ratio_min``: the smallest return / optimum, ``success``) and per-episode details.
-Success: every evaluation episode walks a periodic 1423 with return >= 0.95 optimum.
+The evaluation runs the deterministic policy in the single env from the centre start
+and from ``EVAL_SEEDS`` seeded random starts. The scored episodes are those of the
+config's ``start`` (the centre episode for ``start: center``, the random ones
+otherwise); an episode succeeds when its last complete cycle is a periodic 1423 and its
+return is at least ``eval.success_fraction`` of the optimum. ``evaluation.json`` has the
+keys of the gait-design runs: ``sequences`` (the scored episodes' steady-cycle
+sequences), ``ratio_min`` (the smallest return / optimum), ``success`` (every scored
+episode succeeds), ``points`` (one record per scored episode: ``beta``, ``sequence``,
+``margin``, ``optimum``, ``ratio``, ``success``, ``periodic``, ``fell``, ``gait``) and
+``episodes`` (every evaluation episode).
 """
 
 from __future__ import annotations
 
-import argparse
-import csv
-import json
 import math
-import sys
-import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["evaluate_policy", "load_walk_config", "train"]
+from agents.config import ExperimentConfig, config_to_dict
+from agents.runs import EVALUATION, atomic_write_json, atomic_write_text
 
-SUCCESS_FRACTION = 0.95
+__all__ = [
+    "EVAL_SEEDS",
+    "curve_point",
+    "episodes_markdown",
+    "evaluate_policy",
+    "evaluate_run",
+    "final_evaluation",
+    "model_policy",
+    "random_baseline",
+    "run_episode",
+]
+
 EVAL_SEEDS = 16
+"""Random starts of the final evaluation (seeds 10000, 10001, ...)."""
+CRAWL = "1423"
+
+Policy = Callable[[Any], Any]
 
 
-def load_walk_config(path: str | Path) -> dict[str, Any]:
-    """The YAML config: ``env`` (env keywords), ``ppo`` (PPO keywords), ``total_steps``,
-    ``n_envs``, ``eval_every``."""
-    import yaml
-
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh)
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: a config is a mapping")
-    unknown = set(data) - {"name", "env", "ppo", "total_steps", "n_envs", "eval_every"}
-    if unknown:
-        raise ValueError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}")
-    return data
+def model_policy(model: Any) -> Policy:
+    """The deterministic policy (clipped mean action) of an SB3 model."""
+    return lambda obs: model.predict(obs, deterministic=True)[0]
 
 
-def _episode(
-    env: Any, policy: Any, options: dict[str, Any] | None, seed: int | None
+def run_episode(
+    env: Any, policy: Policy, options: dict[str, Any] | None, seed: int | None
 ) -> dict[str, Any]:
+    """One episode of ``policy`` (obs -> action) in the single walking env."""
     obs, _ = env.reset(seed=seed, options=options)
     total, done, info = 0.0, False, {}
     while not done:
-        action = policy(obs)
-        obs, r, done, _, info = env.step(action)
+        obs, r, done, _, info = env.step(policy(obs))
         total += float(r)
     opt = info["optimum"]
     return {
@@ -75,125 +77,158 @@ def _episode(
 
 
 def evaluate_policy(
-    policy: Any, env_kwargs: dict[str, Any], seeds: int = EVAL_SEEDS
+    policy: Policy,
+    env_kwargs: dict[str, Any],
+    seeds: int = EVAL_SEEDS,
+    success_fraction: float = 0.95,
 ) -> dict[str, Any]:
-    """Episodes of ``policy`` (obs -> action) from the centre start and ``seeds`` random ones."""
+    """Episodes of ``policy`` from the centre start and ``seeds`` random starts (see the
+    module); the keys ``sequences``, ``ratio_min``, ``success``, ``optimum``,
+    ``scored_starts``, ``points`` and ``episodes``."""
     from creep_env.envs.walk import CreepingGaitWalkEnv
 
-    kw = {k: v for k, v in env_kwargs.items() if k != "start"}
-    env = CreepingGaitWalkEnv(**kw)
-    centre = [0.5 * (lo + hi) for lo, hi in zip(env.task.lo, env.task.hi, strict=True)]
-    episodes = [dict(start="center", **_episode(env, policy, {"positions": centre}, None))]
+    env = CreepingGaitWalkEnv(**{k: v for k, v in env_kwargs.items() if k != "start"})
+    task = env.task
+    centre = [0.5 * (lo + hi) for lo, hi in zip(task.lo, task.hi, strict=True)]
+    episodes = [{"start": "center", **run_episode(env, policy, {"positions": centre}, None)}]
     for s in range(seeds):
-        episodes.append(dict(start=f"random seed {s}", **_episode(env, policy, None, 10_000 + s)))
-    main = episodes[0] if env_kwargs.get("start", "random") == "center" else None
-    scored = [main] if main is not None else episodes[1:]
-    ratios = [e["ratio"] if e["ratio"] is not None else -math.inf for e in scored]
-    ok = [
-        e["periodic"] and e["sequence"] == "1423" and r >= SUCCESS_FRACTION
-        for e, r in zip(scored, ratios, strict=True)
-    ]
+        episodes.append({"start": f"random seed {s}", **run_episode(env, policy, None, 10_000 + s)})
+    by_centre = env_kwargs.get("start", "random") == "center"
+    scored = episodes[:1] if by_centre else episodes[1:]
+    points = []
+    for e in scored:
+        ratio = -math.inf if e["ratio"] is None else e["ratio"]
+        ok = e["periodic"] and e["sequence"] == CRAWL and ratio >= success_fraction
+        points.append(
+            {
+                "beta": task.beta,
+                "start": e["start"],
+                "sequence": e["sequence"] or "",
+                "margin": None if e["fell"] else e["return"],
+                "return": e["return"],
+                "optimum": task.optimum,
+                "ratio": e["ratio"],
+                "success": bool(ok),
+                "periodic": e["periodic"],
+                "fell": e["fell"],
+                "gait": e["gait"],
+            }
+        )
+    ratios = [-math.inf if p["ratio"] is None else p["ratio"] for p in points]
     return {
-        "sequences": [e["sequence"] for e in scored],
-        "ratio_min": min(ratios),
-        "success": all(ok),
-        "optimum": env.task.optimum,
-        "scored_starts": "center" if main is not None else "random",
+        "sequences": [p["sequence"] for p in points],
+        "ratio_min": min(ratios) if ratios else -math.inf,
+        "success": bool(points) and all(p["success"] for p in points),
+        "optimum": task.optimum,
+        "scored_starts": "center" if by_centre else "random",
+        "points": points,
         "episodes": episodes,
     }
 
 
-def train(cfg: dict[str, Any], seed: int, out: Path, beta: float | None) -> dict[str, Any]:
-    """Train PPO as configured; write the run folder; return the final evaluation."""
-    import torch
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    from creep_env.envs.walk_sb3 import CreepingGaitWalkSB3VecEnv
-
-    torch.set_num_threads(1)
-    env_kwargs = dict(cfg.get("env", {}))
-    if beta is not None:
-        env_kwargs["beta"] = beta
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "config.json").write_text(
-        json.dumps({"config": cfg, "seed": seed, "env": env_kwargs}, indent=2), encoding="utf-8"
+def curve_point(model: Any, cfg: ExperimentConfig) -> dict[str, Any]:
+    """One learning-curve row (the keys of ``agents.evaluate.curve_point``): the
+    deterministic policy's scored episodes (the centre start, or 4 random starts)."""
+    ev = evaluate_policy(
+        model_policy(model),
+        cfg.env_kwargs(),
+        seeds=0 if cfg.env_kwargs().get("start") == "center" else 4,
+        success_fraction=cfg.eval.success_fraction,
     )
-    venv = CreepingGaitWalkSB3VecEnv(num_envs=int(cfg.get("n_envs", 64)), **env_kwargs)
-    venv.seed(seed)
-    ppo = dict(cfg.get("ppo", {}))
-    policy_kwargs = {
-        "net_arch": ppo.pop("net_arch", [64, 64]),
-        "log_std_init": ppo.pop("log_std_init", 0.0),
+    floor = float(cfg.env_kwargs().get("margin_floor", -1.0))
+    margins = [max(p["return"], floor) for p in ev["points"]]
+    return {
+        "margin_mean": float(np.mean(margins)),
+        "ratio_min": max(float(ev["ratio_min"]), -1.0),
+        "success": int(ev["success"]),
+        "sequences": "/".join(ev["sequences"]),
     }
-    model = PPO("MlpPolicy", venv, seed=seed, policy_kwargs=policy_kwargs, device="cpu", **ppo)
-    every = int(cfg.get("eval_every", 100_000))
-    curve = out / "curve.csv"
-
-    def policy(obs: Any) -> Any:
-        return model.predict(obs, deterministic=True)[0]
-
-    class Curve(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.returns: list[float] = []
-            self.falls: list[bool] = []
-            self.next = 0
-            self.t0 = time.time()
-            self.fh = open(curve, "w", newline="", encoding="utf-8")  # noqa: SIM115
-            self.w = csv.writer(self.fh)
-            self.w.writerow(
-                ["steps", "seconds", "train_return", "train_survival", "eval_return",
-                 "eval_sequence", "eval_periodic"]
-            )  # fmt: skip
-
-        def _on_step(self) -> bool:
-            for info in self.locals["infos"]:
-                if "episode_return" in info:
-                    self.returns.append(info["episode_return"])
-                    self.falls.append(info["fell"])
-            if self.num_timesteps >= self.next:
-                self.next += every
-                e = evaluate_policy(policy, env_kwargs, seeds=0)["episodes"][0]
-                tail = self.returns[-2000:]
-                row = [
-                    self.num_timesteps,
-                    round(time.time() - self.t0, 1),
-                    float(np.mean(tail)) if tail else "",
-                    float(1 - np.mean(self.falls[-2000:])) if tail else "",
-                    e["return"],
-                    e["sequence"] or "",
-                    e["periodic"],
-                ]
-                self.w.writerow(row)
-                self.fh.flush()
-                print(" ".join(str(v) for v in row), flush=True)
-            return True
-
-        def _on_training_end(self) -> None:
-            self.fh.close()
-
-    t0 = time.time()
-    model.learn(int(cfg.get("total_steps", 1_000_000)), callback=Curve())
-    model.save(out / "model.zip")
-    ev = evaluate_policy(policy, env_kwargs)
-    ev.update(seed=seed, beta=env_kwargs.get("beta", 0.9), seconds=time.time() - t0)
-    (out / "evaluation.json").write_text(json.dumps(ev, indent=2), encoding="utf-8")
-    return ev
 
 
-def _random_baseline(beta: float, episodes: int, start: str) -> dict[str, Any]:
-    """Uniform random actions in the box: the share of episodes that do not fall, returns."""
+def final_evaluation(
+    cfg: ExperimentConfig,
+    run_dir: Path,
+    model: Any,
+    *,
+    env_steps: int,
+    wall_time: float,
+    first_success: tuple[int, float] | None,
+) -> dict[str, Any]:
+    """Evaluate the deterministic policy, write evaluation.md and (last, atomically)
+    evaluation.json, which marks the run finished. Returns the evaluation."""
+    ev = evaluate_policy(
+        model_policy(model), cfg.env_kwargs(), success_fraction=cfg.eval.success_fraction
+    )
+    out: dict[str, Any] = {
+        "name": cfg.name,
+        "algo": cfg.algo,
+        "seed": cfg.seed,
+        "env_id": cfg.env.id,
+        "beta": cfg.env.beta,
+        "env_steps": env_steps,
+        "wall_time": round(wall_time, 3),
+        "n_success_betas": int(ev["success"]),
+        "ratio_mean": float(np.mean([max(p["ratio"] or -1.0, -1.0) for p in ev["points"]])),
+        "steps_to_success": None if first_success is None else first_success[0],
+        "wall_to_success": None if first_success is None else round(first_success[1], 3),
+        **ev,
+        "config": config_to_dict(cfg),
+    }
+    head = (
+        f"# {cfg.name}: {cfg.algo} on {cfg.env.id}, beta {cfg.env.beta}, seed {cfg.seed}\n\n"
+        f"{env_steps:,} env steps, {wall_time:.1f} s; success: {ev['success']} (scored: "
+        f"{ev['scored_starts']} starts; optimum {ev['optimum']:+.4f})\n\n"
+    )
+    atomic_write_text(run_dir / "evaluation.md", head + episodes_markdown(ev))
+    atomic_write_json(run_dir / EVALUATION, out)
+    return out
+
+
+def evaluate_run(run_dir: Path, cfg: ExperimentConfig, out: Path) -> dict[str, Any]:
+    """``creep evaluate`` of a walking run: its model's evaluation (``evaluate_policy``),
+    written to ``out/evaluate.json`` and ``out/evaluate.md``; returns it."""
+    import stable_baselines3 as sb3
+
+    path = run_dir / "model.zip"
+    if not path.exists():
+        raise ValueError(f"{run_dir}: no model.zip (is the run finished?)")
+    model = getattr(sb3, cfg.algo.upper()).load(str(path), device="cpu")
+    ev = evaluate_policy(
+        model_policy(model), cfg.env_kwargs(), success_fraction=cfg.eval.success_fraction
+    )
+    data = {"run_dir": str(run_dir), **ev}
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_json(out / "evaluate.json", data)
+    atomic_write_text(out / "evaluate.md", episodes_markdown(ev))
+    return data
+
+
+def episodes_markdown(ev: dict[str, Any]) -> str:
+    """The evaluation episodes as a Markdown table."""
+    lines = [
+        "| start | sequence | periodic | fell | return | return / optimum |",
+        "|---|---|---|---|---|---|",
+    ]
+    for e in ev["episodes"]:
+        ratio = "" if e["ratio"] is None else f"{e['ratio']:.3f}"
+        lines.append(
+            f"| {e['start']} | {e['sequence'] or ''} | {e['periodic']} | {e['fell']} | "
+            f"{e['return']:+.4f} | {ratio} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def random_baseline(beta: float, episodes: int, start: str) -> dict[str, Any]:
+    """Uniform random actions in the box: how many episodes do not fall, their returns."""
     from creep_env.envs.walk import CreepingGaitWalkEnv
 
     env = CreepingGaitWalkEnv(beta=beta, start=start)
     rng = np.random.default_rng(0)
-    rets = []
-    for k in range(episodes):
-        rets.append(
-            _episode(env, lambda _o: rng.uniform(-1, 1, 2).astype(np.float32), None, k)["return"]
-        )
-    r = np.array(rets)
+
+    def uniform(_obs: Any) -> Any:
+        return rng.uniform(-1, 1, 2).astype(np.float32)
+
+    r = np.array([run_episode(env, uniform, None, k)["return"] for k in range(episodes)])
     return {
         "policy": "uniform random",
         "beta": beta,
@@ -204,39 +239,3 @@ def _random_baseline(beta: float, episodes: int, start: str) -> dict[str, Any]:
         "best_return": float(r.max()),
         "optimum": env.task.optimum,
     }
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m agents.walk {train,evaluate,random}`` (see the module docstring)."""
-    parser = argparse.ArgumentParser(prog="python -m agents.walk", description=__doc__)
-    sub = parser.add_subparsers(dest="cmd", required=True)
-    t = sub.add_parser("train")
-    t.add_argument("--config", required=True)
-    t.add_argument("--seed", type=int, default=0)
-    t.add_argument("--beta", type=float)
-    t.add_argument("--out", required=True)
-    e = sub.add_parser("evaluate")
-    e.add_argument("run")
-    r = sub.add_parser("random")
-    r.add_argument("--beta", type=float, default=0.9)
-    r.add_argument("--episodes", type=int, default=1000)
-    r.add_argument("--start", default="random")
-    args = parser.parse_args(argv)
-    if args.cmd == "train":
-        ev = train(load_walk_config(args.config), args.seed, Path(args.out), args.beta)
-    elif args.cmd == "evaluate":
-        from stable_baselines3 import PPO
-
-        run = Path(args.run)
-        kw = json.loads((run / "config.json").read_text(encoding="utf-8"))["env"]
-        model = PPO.load(run / "model.zip", device="cpu")
-        ev = evaluate_policy(lambda o: model.predict(o, deterministic=True)[0], kw)
-    else:
-        ev = _random_baseline(args.beta, args.episodes, args.start)
-    summary = {k: v for k, v in ev.items() if k != "episodes"}
-    print(json.dumps(summary, indent=2))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -69,8 +69,10 @@ def _default_out(cfg: Any) -> Path:
 
 def _print_evaluation(ev: dict[str, Any], run_dir: Path) -> None:
     from agents.evaluate import markdown_points
+    from agents.walk import episodes_markdown
 
-    print(markdown_points(ev["points"]), end="")
+    walking = "episodes" in ev  # the walking env's evaluation (agents.walk)
+    print(episodes_markdown(ev) if walking else markdown_points(ev["points"]), end="")
     verdict = "success" if ev["success"] else "no success"
     reached = (
         f"; met the criterion at {ev['steps_to_success']:,} env steps, "
@@ -149,6 +151,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     if not cfg_path.exists():
         raise AgentsCommandError(f"{run}: no config.yaml (not a run folder)")
     cfg = config_from_dict(read_yaml(cfg_path), str(cfg_path))
+    if cfg.walking:
+        return _evaluate_walk(args, run, cfg)
     betas = args.beta if args.beta else cfg.eval_betas()
     for b in betas:
         if not 0.75 < b < 1.0:
@@ -170,6 +174,23 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         print(
             f"success at {sum(p['success'] for p in points)}/{len(points)} betas; written to {out}"
         )
+    return 0
+
+
+def _evaluate_walk(args: argparse.Namespace, run: Path, cfg: Any) -> int:
+    import json
+
+    from agents.walk import episodes_markdown, evaluate_run
+
+    if args.beta:
+        raise AgentsCommandError("--beta: a walking run is evaluated at its env.beta")
+    out = Path(args.out) if args.out else run / "evaluate"
+    data = evaluate_run(run, cfg, out)
+    if args.json:
+        print(json.dumps(data, indent=2, allow_nan=False))
+    else:
+        print(episodes_markdown(data), end="")
+        print(f"success: {data['success']} ({data['scored_starts']} starts); written to {out}")
     return 0
 
 

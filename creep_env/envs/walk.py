@@ -131,6 +131,12 @@ class WalkTask:
         self.optimum_period: float | None = None if best is None else best[1]
         self.obs_dim = 6 * n + 4
 
+    def creeping_gait_exists(self, beta: float) -> bool:
+        """Whether a walk with a positive margin exists at duty factor ``beta`` (the
+        optimum of ``walk_optimum``; the training configs' check)."""
+        best = walk_optimum(beta, self.geometry)
+        return best is not None and best[0] > 0.0
+
     def action_space(self) -> spaces.Box:
         """``Box(-1, 1, (2,), float32)``: stance fraction and next landing spot."""
         return spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)

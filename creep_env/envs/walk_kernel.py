@@ -413,6 +413,34 @@ class WalkState:
         if self.ev.shape[1] and int(self.ecount.max()) > self.ev.shape[1]:
             raise RuntimeError("event log overflow (a bug: the log holds every possible event)")
 
+    _ARRAYS = (
+        "fs",
+        "down",
+        "pend",
+        "rs",
+        "fell",
+        "ecount",
+        "m_now",
+        "obs",
+        "leg",
+        "pool",
+        "cursor",
+    )
+
+    def get_state(self) -> dict[str, Any]:
+        """Copies of the arrays that make up the machines' state (with the autoresets'
+        random numbers), for checkpoints; ``set_state`` puts them back."""
+        return {name: getattr(self, name).copy() for name in self._ARRAYS}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore a ``get_state`` of a state of the same task and size."""
+        for name in self._ARRAYS:
+            value = np.asarray(state[name])
+            if name == "pool":
+                self.pool = value.astype(np.float64).copy()
+            else:
+                getattr(self, name)[...] = value
+
     def events(self, r: int) -> list[tuple[float, int, int, float]]:
         """Row r's event log: ``(time, leg, kind, x)``."""
         return [

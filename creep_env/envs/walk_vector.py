@@ -147,3 +147,13 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         info["leg"] = st.leg.copy()
         info["time"] = st.t.copy()
         return obs, st.reward.copy(), done, np.zeros(N, dtype=np.bool_), info
+
+    def get_state(self) -> dict[str, Any]:
+        """The machines' state (``WalkState.get_state``), for training checkpoints; the
+        generator's state is ``np_random.bit_generator.state``."""
+        return {"started": self._started, **self.state.get_state()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore a ``get_state`` (same settings and ``num_envs``)."""
+        self.state.set_state(state)
+        self._started = bool(state["started"])

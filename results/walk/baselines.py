@@ -14,7 +14,7 @@ import json
 
 import numpy as np
 
-from agents.walk import _episode
+from agents.walk import run_episode
 from creep_env.envs.walk import CreepingGaitWalkEnv, replay_gait
 from creep_env.paper import eq78_gait
 
@@ -49,15 +49,15 @@ def main() -> None:
 
         row = {"beta": beta, "optimum": opt}
         row["random_from_random_starts"] = _stats(
-            [_episode(env, uniform, None, k)["return"] for k in range(1000)], opt
+            [run_episode(env, uniform, None, k)["return"] for k in range(1000)], opt
         )
         row["random_from_centre"] = _stats(
-            [_episode(env, uniform, centre, k)["return"] for k in range(1000)], opt
+            [run_episode(env, uniform, centre, k)["return"] for k in range(1000)], opt
         )
         row["corner_from_random_starts"] = _stats(
-            [_episode(env, corner, None, k)["return"] for k in range(1000)], opt
+            [run_episode(env, corner, None, k)["return"] for k in range(1000)], opt
         )
-        row["corner_from_centre"] = _episode(env, corner, centre, 0)["return"]
+        row["corner_from_centre"] = run_episode(env, corner, centre, 0)["return"]
         res = replay_gait(eq78_gait(1 - (1 - beta) / period), stride=period, cycles=6)
         row["eq78_scripted"] = {"return": res.episode_return, "sequence": res.sequence}
         out.append(row)

@@ -3,6 +3,7 @@
 # root. The PPO runs go to runs/walk/ (gitignored), one at a time.
 set -e
 P=.venv/bin/python
+mkdir -p runs/walk
 $P results/walk/optimum.py > results/walk/optimum.json
 $P results/walk/baselines.py > results/walk/baselines.json
 $P results/walk/search_free_gaits.py --evals 2000 --out results/walk/search_free_gaits.json
@@ -10,8 +11,10 @@ $P benchmarks/bench_walk.py > results/walk/bench.txt
 for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1"; do
   set -- $spec
   tag=b${1#0.}_s$2
+  # one run at a time; its CPU seconds (user time) go to runs/walk/$tag.time
   [ -f runs/walk/$tag/evaluation.json ] || \
-    $P -m agents.walk train --config configs/walk/ppo_walk.yaml --seed $2 --beta $1 --out runs/walk/$tag
+    /usr/bin/time -f %U -o runs/walk/$tag.time nice -n 15 .venv/bin/creep train \
+      --config configs/ppo_walk.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
 done
 $P results/walk/plot.py runs/walk/*
 $P results/walk/video.py eq78 --beta 0.95

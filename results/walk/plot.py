@@ -1,8 +1,8 @@
 """Figures and the summary table of the walking experiment (results/walk/README.md).
 
-Reads run folders written by ``python -m agents.walk train`` and writes into
+Reads run folders written by ``creep train --config configs/ppo_walk.yaml`` and writes into
 ``results/walk/``: ``summary.json`` (every run: seed, beta, evaluation), ``curves.png``
-(deterministic return from the evaluation start and training return against steps, the
+(the deterministic policy's return from the evaluation start against env steps, the
 optimum dashed), ``gaits.png`` (the learned steady cycle of every run as a gait diagram
 next to Eq. 78's at its longest stroke), ``runs.md`` (the table of runs) and
 ``curves/*.csv`` (copies of the curves).
@@ -51,17 +51,20 @@ def main(runs: list[str]) -> None:
         if not ev_path.exists():
             continue
         ev = json.loads(ev_path.read_text(encoding="utf-8"))
-        curve = list(csv.DictReader((path / "curve.csv").open(encoding="utf-8")))
-        rows.append({"run": path.name, "evaluation": ev, "curve": curve})
+        curve = list(csv.DictReader((path / "progress.csv").open(encoding="utf-8")))
+        log = path.parent / f"{path.name}.time"  # /usr/bin/time -f %U of the run, if any
+        cpu = float(log.read_text().split()[-1]) if log.exists() else None
+        rows.append({"run": path.name, "evaluation": ev, "curve": curve, "cpu_seconds": cpu})
         (HERE / "curves").mkdir(exist_ok=True)
-        shutil.copy(path / "curve.csv", HERE / "curves" / f"{path.name}.csv")
+        shutil.copy(path / "progress.csv", HERE / "curves" / f"{path.name}.csv")
     summary = [
         {
             "run": r["run"],
             "seed": r["evaluation"]["seed"],
             "beta": r["evaluation"]["beta"],
-            "seconds": round(r["evaluation"]["seconds"]),
-            "steps": int(r["curve"][-1]["steps"]) if r["curve"] else 0,
+            "seconds": round(r["evaluation"]["wall_time"]),
+            "cpu_seconds": r["cpu_seconds"],
+            "steps": r["evaluation"]["env_steps"],
             **{k: r["evaluation"][k] for k in ("sequences", "ratio_min", "success", "optimum")},
             "center": {
                 k: r["evaluation"]["episodes"][0][k]
@@ -82,8 +85,8 @@ def main(runs: list[str]) -> None:
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for r in rows:
         c = r["curve"]
-        steps = [int(x["steps"]) for x in c]
-        ax.plot(steps, [float(x["eval_return"]) for x in c], label=f"{r['run']} (deterministic)")
+        steps = [int(x["env_steps"]) for x in c]
+        ax.plot(steps, [float(x["margin_mean"]) for x in c], label=f"{r['run']} (deterministic)")
         opt = r["evaluation"]["optimum"]
         ax.axhline(opt, ls="--", lw=0.8, color="k")
     ax.set_xlabel("env steps (decisions)")
@@ -119,14 +122,15 @@ def main(runs: list[str]) -> None:
     fig.savefig(HERE / "gaits.png", dpi=90)
     plt.close(fig)
     lines = [
-        "| run | beta | seed | steps | minutes | centre start: sequence, periodic | return | "
-        "ratio | success | random starts: periodic 1423 / fell (of 16) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| run | beta | seed | steps | minutes | CPU minutes | centre start: sequence, periodic "
+        "| return | ratio | success | random starts: periodic 1423 / fell (of 16) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for s in summary:
         c, rs = s["center"], s["random_starts"]
         lines.append(
             f"| {s['run']} | {s['beta']} | {s['seed']} | {s['steps']:,} | {s['seconds'] / 60:.0f} "
+            f"| {'' if s['cpu_seconds'] is None else round(s['cpu_seconds'] / 60)} "
             f"| {c['sequence']}, {'periodic' if c['periodic'] else 'not periodic'} "
             f"| {c['return']:+.4f} | {s['ratio_min']:.3f} | {'yes' if s['success'] else 'no'} "
             f"| {rs['periodic_1423']} / {rs['fell']} |"

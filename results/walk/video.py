@@ -1,7 +1,8 @@
 """A video of a walking policy through Gymnasium's ``RecordVideo``, and a strip of frames.
 
 ``python results/walk/video.py RUN [--out DIR]``: the deterministic policy of
-``RUN/model.zip`` (``python -m agents.walk train``) from the centre start, one episode,
+``RUN/model.zip`` (``creep train --config configs/ppo_walk.yaml``) from the centre start,
+one episode,
 recorded as ``DIR/<run>-episode-0.mp4`` (not committed: run it) and six frames of it as
 ``results/walk/frames_<run>.png``. ``RUN`` may also be ``eq78``: the scripted Eq. 78
 crawl at its longest stroke (``--beta``).
@@ -10,7 +11,6 @@ crawl at its longest stroke (``--beta``).
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import matplotlib
@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from gymnasium.wrappers import RecordVideo
 
+from agents.config import config_from_dict, read_yaml
 from creep_env.envs.walk import CreepingGaitWalkEnv, GaitController
 from creep_env.paper import eq78_gait
 
@@ -45,8 +46,8 @@ def main() -> None:
 
         run = Path(args.run)
         name = run.name
-        kw = json.loads((run / "config.json").read_text(encoding="utf-8"))["env"]
-        kw = {k: v for k, v in kw.items() if k != "start"}
+        cfg = config_from_dict(read_yaml(run / "config.yaml"), str(run / "config.yaml"))
+        kw = {k: v for k, v in cfg.env_kwargs().items() if k != "start"}
         base = CreepingGaitWalkEnv(render_mode="rgb_array", **kw)
         model = PPO.load(run / "model.zip", device="cpu")
         options = {
