@@ -94,26 +94,30 @@ def eq38_batch(size: int, seed: int = 1) -> tuple[FloatArray, ...]:
     return beta, gamma, delta, phi
 
 
-def first_call_seconds() -> tuple[float, float]:
-    """Seconds of the engine's first call in a fresh interpreter: ``(compile into an
-    empty cache, load from that cache)``."""
+def first_call_seconds() -> tuple[tuple[float, float], tuple[float, float]]:
+    """Seconds of the first calls in a fresh interpreter, ``(compile into an empty numba
+    cache, load from that cache)``: of the batched engine (both routes) and of the first
+    ``gym.make`` episode of the default environment (imports included)."""
     import subprocess
     import tempfile
 
     code = (
-        "import time, numpy as np; from creep_env.engine import min_longitudinal_rows as f\n"
-        "a = np.full((1, 4), 0.9); t = time.perf_counter(); f(a, a, a, a); f(a, a, a, a, "
-        "reference=True)\nprint(time.perf_counter() - t)"
+        "import time; t0 = time.perf_counter(); import numpy as np\n"
+        "from creep_env.batch import batch_min_longitudinal_margin as f\n"
+        "a = np.full((1, 4), 0.9); f(a, a, a, np.zeros((1, 4))); t1 = time.perf_counter()\n"
+        "import gymnasium as gym, creep_env; env = gym.make('creep_env/CreepingGait-v0')\n"
+        "env.reset(seed=0); env.step(env.action_space.sample())\n"
+        "print(t1 - t0, time.perf_counter() - t1)"
     )
-    out: list[float] = []
+    out: list[list[float]] = []
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "NUMBA_CACHE_DIR": cache}
         for _ in range(2):
             res = subprocess.run(
                 [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
             )
-            out.append(float(res.stdout))
-    return out[0], out[1]
+            out.append([float(x) for x in res.stdout.split()])
+    return (out[0][0], out[1][0]), (out[0][1], out[1][1])
 
 
 def main() -> None:
@@ -210,9 +214,17 @@ def main() -> None:
     cpu, _ = best(lambda: batch_min_longitudinal_margin(*hexa), args.repeat)
     rows.append(("batch, random hexapods", f"{small / cpu / 1e6:6.2f} M/s", "-", "-"))
 
-    compile_s, load_s = first_call_seconds()
+    (compile_s, load_s), (make_s, make_cached_s) = first_call_seconds()
     rows.append(
         ("engine first call: compile / cached", f"{compile_s:.1f} s / {load_s:.2f} s", "-", "-")
+    )
+    rows.append(
+        (
+            "first gym.make episode: compile / cached",
+            f"{make_s:.1f} s / {make_cached_s:.2f} s",
+            "-",
+            "-",
+        )
     )
 
     w = [max(len(r[k]) for r in rows) for k in range(4)]

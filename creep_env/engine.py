@@ -1,38 +1,50 @@
-"""The compiled margin engine: the minimum longitudinal margin over the cycle of many
-gaits at once, in one numba kernel (``min_longitudinal_rows``).
+"""The compiled margin engine: the one exact implementation of the minimum longitudinal
+margin over the cycle (Def. 10, Eq. 6), serving one gait and batches (numba).
 
-``creep_env.margins.min_longitudinal_margin`` is the readable reference (pure Python,
-from the event times); this module is the fast implementation behind
-``creep_env.batch.batch_min_longitudinal_margin`` (and so the vector environment's raw
-path and its fallbacks). Each row takes one of two exact routes:
+Every path calls it: ``creep_env.margins.min_longitudinal_margin`` (one gait, the phase
+route), ``creep_env.batch.batch_min_longitudinal_margin`` (``min_longitudinal_rows``),
+the single environment's step (``gait_summary``; ``ordered_gait`` for the ordered
+encoding) and the vector environment (``ordered_rows``; the raw encoding through
+``creep_env.batch``). The readable references it is tested against are
+``margins.margin_trace`` (the patterns at both ends of every phase, plain Python), dense
+sampling over the cycle and the plain-Python algorithm it replaced
+(``tests/reference_margins.py``, bit for bit). Two exact routes:
 
-* **critical instants** (the usual row: odd legs on the left, even legs on the right,
-  ``|gamma| < 1e90``, both weights of every left-right pair >= 1e-6, ``guard < beta <
-  1 - guard`` and events of different legs farther apart than the guard band
-  ``4 tol + 1e-12``): the front margin only falls while no foot is placed and the rear
-  margin only while none is lifted, so the cycle's minimum is the smallest of the n
-  front margins just before the touchdowns and the n rear margins just after the
-  lift-offs (the paper's critical times of Eq. 7-22, for any n). Equal to the
-  reference to rounding (1e-12, tested). Rows are processed in chunks of ``CHUNK`` in
-  column layout, so the compiler vectorises across gaits; a foot in the air is pushed
-  to ``-+1e200`` instead of being masked.
-* **phases** (every other row: singular gaits whose events coincide, other sign
-  patterns, feet on the axis, ``beta = 1``, ...): the reference's own algorithm
-  operation for operation (sorted events, support read at each phase's midpoint, phase
-  minimum ``min(b, -a) - g / 2``, phases no longer than ``tol`` skipped), so these rows
-  equal ``margins.min_longitudinal_margin`` bit for bit. ``reference=True`` sends
-  every row this way.
+* **phases** (``_phases_row``, the kernel): the 2n events sorted, each phase longer than
+  ``tol`` read at its midpoint ``t0 + g / 2``, whose cross-section ``[a, b]`` with the x
+  axis gives the phase minimum ``min(b, -a) - g / 2`` (the margin falls linearly
+  towards both ends); a phase whose pattern does not straddle the axis makes the
+  minimum ``-inf``. With one lateral offset per side (Eq. 23) the cross-section comes
+  from each side's extreme feet (bit-identical to the loop over the pairs, see
+  ``_phases_sides``); otherwise every left-right pair and the feet on the axis are
+  visited. Any gait: singular ones, feet on the axis, ``beta = 1``.
+* **critical instants** (``min_longitudinal_rows`` only, for the usual row of a batch:
+  odd legs on the left, even legs on the right, ``|gamma| < 1e90``, both weights of
+  every left-right pair >= 1e-6, ``guard < beta < 1 - guard`` and events of different
+  legs farther apart than the guard band ``4 tol + 1e-12``): the front margin only falls
+  while no foot is placed and the rear margin only while none is lifted, so the cycle's
+  minimum is the smallest of the n front margins just before the touchdowns and the n
+  rear margins just after the lift-offs (the paper's critical times of Eq. 7-22, for
+  any n). Equal to the phase route to rounding (1e-12, tested); rows are processed in
+  chunks of ``CHUNK`` in column layout, so the compiler vectorises across gaits.
+  ``reference=True`` sends every row by the phase route.
 
-Compilation: each kernel compiles on its first call (seconds) and is cached on disk
+The ordered encoding's decoder (``OrderedEncoding.decode_order``, the same operations)
+is compiled in front of the kernel (``_decode_ordered``), so one environment step is a
+single compiled call.
+
+Compilation: the kernels compile on their first call and are cached on disk
 (``cache=True``: in ``__pycache__`` next to this file, or in numba's per-user cache
 directory where that is not writable; ``NUMBA_CACHE_DIR`` overrides both), so later
-processes load it in a fraction of a second. numba is imported with this module, which
-``creep_env.batch`` imports on first use.
+processes load them in a fraction of a second (``benchmarks/bench_core.py`` measures
+both). numba is imported with this module, which ``creep_env.margins`` imports on the
+first margin and the environments on import.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Sequence
 from typing import Any, TypeVar, cast
 
 import numba
@@ -41,12 +53,24 @@ from numpy.typing import NDArray
 
 from creep_env.gait import EVENT_TOL
 
-__all__ = ["CHUNK", "instant_rows", "min_longitudinal_rows", "support_margin"]
+__all__ = [
+    "CHUNK",
+    "gait_summary",
+    "instant_rows",
+    "min_longitudinal_gait",
+    "min_longitudinal_rows",
+    "ordered_gait",
+    "ordered_rows",
+    "support_margin",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int64]
 
 _F = TypeVar("_F", bound=Callable[..., Any])
+
+_BELOW_ONE = math.nextafter(1.0, 0.0)
 
 CHUNK = 256
 """Rows per chunk of the critical-instant route (its ~10 column buffers stay in L1)."""
@@ -56,6 +80,12 @@ def _jit(fn: _F) -> _F:
     """Compiled, cached; floating-point errors as IEEE values (``x / 0`` is inf or nan,
     never an exception: rows outside a route's premises are discarded anyway)."""
     return cast(_F, numba.njit(cache=True, nogil=True, error_model="numpy")(fn))
+
+
+def _inline(fn: _F) -> _F:
+    """``_jit``, inlined into its callers by numba (the steps of the per-row loops)."""
+    jit = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+    return cast(_F, jit(fn))
 
 
 @_jit
@@ -184,31 +214,42 @@ def _instants(
 
 
 # ------------------------------------------------------------------ phases
-@_jit
-def _phases_row(
-    beta: FloatArray,
-    gamma: FloatArray,
-    delta: FloatArray,
-    phi: FloatArray,
-    r: int,
-    tol: float,
-    times: FloatArray,
-    x: FloatArray,
-    down: BoolArray,
-) -> float:
-    """``margins.min_longitudinal_margin`` of row r, operation for operation (the
-    pairs of ``margins.crossing_pairs``, the same sums, the same skipped phases)."""
-    n = gamma.shape[1]
-    m = 2 * n
+# Row r of ``(B, n)`` arrays; scratch: ``times`` (2n), ``legs`` (2n, the events' legs),
+# ``x`` (n), ``down`` (n).
+@_inline
+def _sort_events(
+    beta: FloatArray, phi: FloatArray, r: int, times: FloatArray, legs: IntArray
+) -> None:
+    """The 2n event times of row r (touchdown, then lift-off, leg by leg) sorted into
+    ``times`` and their legs into ``legs`` (insertion sort, stable: n <= MAX_LEGS)."""
     k = 0
-    for i in range(n):  # insertion sort of the event times (n <= MAX_LEGS)
+    for i in range(phi.shape[1]):
         for t in (phi[r, i], _frac(phi[r, i] + beta[r, i])):
             kk = k
             while kk > 0 and times[kk - 1] > t:
                 times[kk] = times[kk - 1]
+                legs[kk] = legs[kk - 1]
                 kk -= 1
             times[kk] = t
+            legs[kk] = i
             k += 1
+
+
+@_jit
+def _phases_row(
+    beta: FloatArray, gamma: FloatArray, delta: FloatArray, phi: FloatArray, r: int,
+    tol: float, times: FloatArray, legs: IntArray, x: FloatArray, down: BoolArray,
+    w_l: float, w_r: float,
+) -> float:  # fmt: skip
+    """Minimum longitudinal margin over the cycle of row r by the phase route (see the
+    module): the events sorted, each phase longer than ``tol`` read at its midpoint
+    (feet ``x``, ``down``), its minimum ``support_margin - g / 2`` (``w_l``, ``w_r``: row
+    r's ``side_weights``). The one kernel
+    behind every path; leaves the sorted events in ``times`` / ``legs`` (for
+    ``_flags``)."""
+    _sort_events(beta, phi, r, times, legs)
+    n = gamma.shape[1]
+    m = 2 * n
     best = np.inf
     for k in range(m):
         t0 = times[k]
@@ -221,11 +262,82 @@ def _phases_row(
             u = _frac(mid - phi[r, i])
             down[i] = u <= beta[r, i]
             x[i] = gamma[r, i] - u
-        m_phase = support_margin(x, delta[r], down)
+        m_phase = _support(x, delta, r, down, w_l, w_r)
         if m_phase == -np.inf:  # no foot down on one side: not straddling
             return -np.inf
         best = min(best, m_phase - 0.5 * g)
     return best
+
+
+@_inline
+def side_weights(delta: FloatArray, r: int) -> tuple[float, float]:
+    """``(w_l, w_r)``, the weights of every left-right pair's crossing ``w_l x_l + w_r
+    x_r`` (``margins.crossing_pairs``), when the feet of row r have one lateral offset
+    per side and none is on the axis (Eq. 23, every ``LegGeometry``); else nan."""
+    d_l = 0.0
+    d_r = 0.0
+    for i in range(delta.shape[1]):
+        d = delta[r, i]
+        if d > 0.0 and d_l == 0.0:
+            d_l = d
+        elif d < 0.0 and d_r == 0.0:
+            d_r = d
+    for i in range(delta.shape[1]):
+        d = delta[r, i]
+        if (d != d_l and d != d_r) or d_l == 0.0 or d_r == 0.0:
+            return np.nan, np.nan
+    return -d_r / (d_l - d_r), d_l / (d_l - d_r)
+
+
+@_inline
+def _support(
+    x: FloatArray, delta: FloatArray, r: int, down: BoolArray, w_l: float, w_r: float
+) -> float:
+    """``support_margin`` with row r of ``(B, n)`` lateral positions and their
+    ``side_weights`` (nan: every pair). Rows, not views: a view passed on costs two
+    atomic reference counts per call, three times the work here."""
+    n = x.shape[0]
+    if w_l == w_l:  # one offset per side: each side's extreme feet down, bit for bit
+        lo_l = np.inf
+        lo_r = np.inf
+        hi_l = -np.inf
+        hi_r = -np.inf
+        for i in range(n):
+            if down[i]:
+                if delta[r, i] > 0.0:
+                    lo_l = min(lo_l, x[i])
+                    hi_l = max(hi_l, x[i])
+                else:
+                    lo_r = min(lo_r, x[i])
+                    hi_r = max(hi_r, x[i])
+        if hi_l == -np.inf or hi_r == -np.inf:
+            return -np.inf
+        return min(w_l * hi_l + w_r * hi_r, -(w_l * lo_l + w_r * lo_r))
+    return _support_pairs(x, delta, r, down)
+
+
+@_jit
+def _support_pairs(x: FloatArray, delta: FloatArray, r: int, down: BoolArray) -> float:
+    """``_support`` over every left-right pair and the feet on the axis."""
+    n = x.shape[0]
+    a = np.inf
+    b = -np.inf
+    for i in range(n):
+        di = delta[r, i]
+        if di > 0.0 and down[i]:
+            for j in range(n):
+                dj = delta[r, j]
+                if dj < 0.0 and down[j]:
+                    c = (-dj / (di - dj)) * x[i] + (di / (di - dj)) * x[j]
+                    a = min(a, c)
+                    b = max(b, c)
+    if b == -np.inf:
+        return -np.inf
+    for i in range(n):
+        if delta[r, i] == 0.0 and down[i]:
+            a = min(a, x[i])
+            b = max(b, x[i])
+    return min(b, -a)
 
 
 @_jit
@@ -236,57 +348,18 @@ def support_margin(x: FloatArray, delta: FloatArray, down: BoolArray) -> float:
     ``margins.longitudinal_margin``; ``-inf`` when the feet do not straddle the axis.
     The phase route's support margin, and the walking env's (``envs/walk_kernel.py``).
 
-    With one lateral offset per side (Eq. 23, every ``LegGeometry``) a pair's crossing
-    is monotone in both x's, and so is each rounded operation of its formula, so the
-    extreme crossings are those of the extreme feet of the two sides, bit for bit (as
+    With one lateral offset per side (``side_weights``) a pair's crossing is monotone in
+    both x's, and so is each rounded operation of its formula, so the extreme crossings
+    are those of the extreme feet of the two sides, bit for bit (as
     ``margins.longitudinal_margins``): two crossings instead of a loop over the pairs.
     """
-    n = x.shape[0]
-    lo_l = lo_r = np.inf
-    hi_l = hi_r = -np.inf
-    d_l = d_r = 0.0
-    uniform = True
-    for i in range(n):
-        if down[i]:
-            di = delta[i]
-            if di > 0.0:
-                uniform = uniform and (d_l == 0.0 or di == d_l)
-                d_l = di
-                lo_l = min(lo_l, x[i])
-                hi_l = max(hi_l, x[i])
-            elif di < 0.0:
-                uniform = uniform and (d_r == 0.0 or di == d_r)
-                d_r = di
-                lo_r = min(lo_r, x[i])
-                hi_r = max(hi_r, x[i])
-    if d_l == 0.0 or d_r == 0.0:
-        return -np.inf
-    if uniform:
-        w_l = -d_r / (d_l - d_r)
-        w_r = d_l / (d_l - d_r)
-        a = w_l * lo_l + w_r * lo_r
-        b = w_l * hi_l + w_r * hi_r
-    else:
-        a = np.inf
-        b = -np.inf
-        for i in range(n):
-            di = delta[i]
-            if di > 0.0 and down[i]:
-                for j in range(n):
-                    dj = delta[j]
-                    if dj < 0.0 and down[j]:
-                        c = (-dj / (di - dj)) * x[i] + (di / (di - dj)) * x[j]
-                        a = min(a, c)
-                        b = max(b, c)
-    for i in range(n):
-        if delta[i] == 0.0 and down[i]:
-            a = min(a, x[i])
-            b = max(b, x[i])
-    return float(min(b, -a))
+    row = delta.reshape((1, delta.shape[0]))
+    w_l, w_r = side_weights(row, 0)
+    return _support(x, row, 0, down, w_l, w_r)
 
 
 @_jit
-def _phases(
+def _rows(
     beta: FloatArray,
     gamma: FloatArray,
     delta: FloatArray,
@@ -297,10 +370,173 @@ def _phases(
 ) -> None:
     n = gamma.shape[1]
     times = np.empty(2 * n)
+    legs = np.empty(2 * n, dtype=np.int64)
     x = np.empty(n)
     down = np.empty(n, dtype=np.bool_)
     for r in rows:
-        out[r] = _phases_row(beta, gamma, delta, phi, r, tol, times, x, down)
+        w_l, w_r = side_weights(delta, r)
+        out[r] = _phases_row(beta, gamma, delta, phi, r, tol, times, legs, x, down, w_l, w_r)
+
+
+@_jit
+def _flags(
+    beta: FloatArray, phi: FloatArray, r: int, tol: float, times: FloatArray, legs: IntArray
+) -> tuple[int, bool]:
+    """``(max feet up in a phase, singular)`` of row r from its events sorted by
+    ``_sort_events``: ``GaitFormula.max_legs_up`` (phases longer than ``tol``, feet down
+    at the midpoint) and ``GaitFormula.is_singular`` (events within ``tol`` form one
+    instant, the last run joining the first across 1 = 0; an instant holds two legs iff
+    two neighbours in it do)."""
+    n = phi.shape[1]
+    m = 2 * n
+    max_up = 0
+    for k in range(m):
+        t0 = times[k]
+        t1 = times[k + 1] if k + 1 < m else times[0] + 1.0
+        g = t1 - t0
+        if g > tol:
+            mid = t0 + 0.5 * g
+            up = 0
+            for i in range(n):
+                if not _frac(mid - phi[r, i]) <= beta[r, i]:
+                    up += 1
+            max_up = max(max_up, up)
+    singular = False
+    one_instant = True
+    for k in range(1, m):
+        if times[k] - times[k - 1] <= tol:
+            singular = singular or legs[k] != legs[k - 1]
+        else:
+            one_instant = False
+    if not one_instant and times[0] + 1.0 - times[m - 1] <= tol:
+        singular = singular or legs[0] != legs[m - 1]
+    return max_up, singular
+
+
+# ----------------------------------------------------------- ordered decoder
+@_inline
+def _clip_action(actions: Any, r: int, a: FloatArray, key_bound: float) -> bool:
+    """``OrderedEncoding.clean`` of row r of ``(B, d)`` actions into ``a``: each entry as
+    float64, the n - 1 sort keys clipped to ``+-key_bound`` and divided by it (1 for
+    ``key_actions="clip"``: the same bits as without), the rest clipped to ``[-1, 1]``;
+    False if an entry is not finite (the caller raises)."""
+    keys = (actions.shape[1] - 1) // 3
+    for i in range(actions.shape[1]):
+        v = np.float64(actions[r, i])
+        if not np.isfinite(v):
+            return False
+        if i < keys:
+            a[i] = (
+                -key_bound if v < -key_bound else (key_bound if v > key_bound else v)
+            ) / key_bound
+        else:
+            a[i] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
+    return True
+
+
+@_inline
+def _touchdown_order(a: FloatArray, phi: FloatArray, r: int, order: IntArray, by_key: bool) -> None:
+    """Leg indices of legs 2..n into ``order``: ``by_key``, by their keys ``a[0 : n-1]``
+    (ties to the lower leg); else ``order`` re-sorted by ``(phi, leg)`` of row r, as
+    ``GaitFormula.sequence_legs`` (the two differ only where clamped touchdown times tie,
+    next to beta = 1). Insertion sorts, stable."""
+    n = phi.shape[1]
+    for k in range(n - 1):
+        leg = k + 1 if by_key else order[k]
+        kk = k
+        while kk > 0:
+            prev = order[kk - 1]
+            if by_key:
+                later = a[prev - 1] > a[leg - 1]
+            else:
+                later = phi[r, prev] > phi[r, leg] or (phi[r, prev] == phi[r, leg] and prev > leg)
+            if not later:
+                break
+            order[kk] = prev
+            kk -= 1
+        order[kk] = leg
+
+
+@_inline
+def _decode_ordered(
+    a: FloatArray, beta: float, geo: FloatArray, r: int, bt: FloatArray, gt: FloatArray,
+    dt: FloatArray, pt: FloatArray, order: IntArray,
+) -> None:  # fmt: skip
+    """``OrderedEncoding.decode_order`` of the cleaned action ``a`` at ``beta``, same
+    operations, into row r of ``bt, gt, dt, pt`` (the gait) and ``order`` (touchdown
+    order, see ``_touchdown_order``); ``geo`` (``(3, n)``) holds the workspaces' rear
+    ends ``lo``, their lengths ``span`` and the lateral positions ``delta``."""
+    n = geo.shape[1]
+    _touchdown_order(a, pt, r, order, True)
+    air = 1.0 - beta
+    free = 1.0 - n * air
+    total = 0.0
+    for k in range(n):
+        total += (a[n - 1 + k] + 1.0) * 0.5
+    pt[r, 0] = 0.0
+    t = 0.0
+    for k in range(n - 1):
+        w = 1.0 / n if total == 0.0 else ((a[n - 1 + k] + 1.0) * 0.5) / total
+        t = t + (air + w * free)
+        pt[r, order[k]] = t if t < 1.0 else _BELOW_ONE
+    _touchdown_order(a, pt, r, order, False)
+    for i in range(n):
+        bt[r, i] = beta
+        gt[r, i] = (geo[0, i] + beta) + (geo[1, i] - beta) * ((a[2 * n - 1 + i] + 1.0) * 0.5)
+        dt[r, i] = geo[2, i]
+
+
+@_jit
+def _ordered_rows(
+    actions: Any, beta: FloatArray, geo: FloatArray, key_bound: float, tol: float,
+    gait: FloatArray, out: FloatArray, seq: Any,
+) -> bool:  # fmt: skip
+    """Rows of ``ordered_rows`` (gait: ``(4, B, n)``); False at a non-finite action."""
+    n = geo.shape[1]
+    bt, gt, dt, pt = gait[0], gait[1], gait[2], gait[3]
+    a = np.empty(3 * n - 1)
+    order = np.empty(n - 1, dtype=np.int64)
+    times = np.empty(2 * n)
+    legs = np.empty(2 * n, dtype=np.int64)
+    x = np.empty(n)
+    down = np.empty(n, dtype=np.bool_)
+    w_l, w_r = side_weights(geo, 2)  # geo[2] is delta
+    for r in range(actions.shape[0]):
+        if not _clip_action(actions, r, a, key_bound):
+            return False
+        _decode_ordered(a, beta[r], geo, r, bt, gt, dt, pt, order)
+        out[r] = _phases_row(bt, gt, dt, pt, r, tol, times, legs, x, down, w_l, w_r)
+        seq[r, 0] = 1
+        for k in range(n - 1):
+            seq[r, k + 1] = order[k] + 1
+    return True
+
+
+@_jit
+def _gait_one(g: FloatArray, tol: float) -> tuple[float, int, bool]:
+    """``(margin, max feet up, singular)`` of the gait in the rows of ``g`` (``(4, n)``)."""
+    n = g.shape[1]
+    bt, gt, dt, pt = g[0:1], g[1:2], g[2:3], g[3:4]
+    times = np.empty(2 * n)
+    legs = np.empty(2 * n, dtype=np.int64)
+    x = np.empty(n)
+    down = np.empty(n, dtype=np.bool_)
+    w_l, w_r = side_weights(dt, 0)
+    m = _phases_row(bt, gt, dt, pt, 0, tol, times, legs, x, down, w_l, w_r)
+    up, singular = _flags(bt, pt, 0, tol, times, legs)
+    return m, up, singular
+
+
+@_jit
+def _ordered_one(
+    action: Any, beta: float, geo: FloatArray, key_bound: float, tol: float, gait: FloatArray,
+    order: IntArray,
+) -> tuple[float, int, bool]:  # fmt: skip
+    a = np.empty(3 * geo.shape[1] - 1)
+    if not _clip_action(action.reshape((1, action.shape[0])), 0, a, key_bound):
+        return np.nan, 0, False
+    _decode_ordered(a, beta, geo, 0, gait[0:1], gait[1:2], gait[2:3], gait[3:4], order)
+    return _gait_one(gait, tol)
 
 
 # ------------------------------------------------------------------ public
@@ -330,7 +566,7 @@ def min_longitudinal_rows(
         _instants(beta, gamma, delta, phi, tol, out, ok)
         rest = np.flatnonzero(~ok)
     if rest.size:
-        _phases(beta, gamma, delta, phi, tol, rest, out)
+        _rows(beta, gamma, delta, phi, tol, rest, out)
     return out
 
 
@@ -342,3 +578,58 @@ def instant_rows(
     ok = np.empty(size, dtype=np.bool_)
     _instants(beta, gamma, delta, phi, float(tol), np.empty(size), ok)
     return ok
+
+
+def gait_summary(g: FloatArray, tol: float = EVENT_TOL) -> tuple[float, int, bool]:
+    """``(min longitudinal margin, max feet up, singular)`` of one gait given as a
+    C-contiguous ``(4, n)`` float64 array of its ``beta, gamma, delta, phi`` (valid,
+    unchecked): ``margins.min_longitudinal_margin`` (the phase route),
+    ``GaitFormula.max_legs_up`` and ``GaitFormula.is_singular``."""
+    m, up, singular = _gait_one(g, float(tol))
+    return float(m), int(up), bool(singular)
+
+
+def ordered_gait(
+    action: Any, beta: float, geo: FloatArray, gait: FloatArray, order: IntArray,
+    key_bound: float = 1.0, tol: float = EVENT_TOL,
+) -> tuple[float, int, bool]:  # fmt: skip
+    """One action (1-D C-contiguous float array) of the ordered encoding, clipped and
+    decoded by ``OrderedEncoding.decode_order``'s operations into ``gait`` (``(4, n)``:
+    beta, gamma, delta, phi) and ``order`` (leg indices of legs 2..n in touchdown
+    order), and evaluated by the one kernel: ``gait_summary``'s ``(margin, max feet up,
+    singular)``; the margin is nan if an entry is not finite. ``geo``: ``(3, n)``
+    workspace rear ends, lengths and lateral positions; ``key_bound``: the sort keys'
+    bound (``KEY_FREE_BOUND`` for ``key_actions="free"``, else 1)."""
+    kb = float(key_bound)
+    m, up, singular = _ordered_one(action, float(beta), geo, kb, float(tol), gait, order)
+    return float(m), int(up), bool(singular)
+
+
+def ordered_rows(
+    actions: Any, beta: FloatArray, geo: FloatArray, key_bound: float = 1.0,
+    tol: float = EVENT_TOL,
+) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:  # fmt: skip
+    """``ordered_gait`` of each row of ``(B, 3n - 1)`` actions at duty factors ``beta``
+    (``(B,)``): ``(margins, gait, sequence_legs)`` with ``gait`` ``(4, B, n)`` (beta,
+    gamma, delta, phi) and ``sequence_legs`` the leg numbers in touchdown order.
+
+    Raises:
+        ValueError: an action has a non-finite entry.
+    """
+    size, n = beta.shape[0], geo.shape[1]
+    out = np.empty(size)
+    gait = np.empty((4, size, n))
+    seq = np.empty((size, n), dtype=np.intp)
+    if not _ordered_rows(actions, beta, geo, float(key_bound), float(tol), gait, out, seq):
+        raise ValueError("actions have non-finite entries")
+    return out, gait, seq
+
+
+def min_longitudinal_gait(
+    beta: Sequence[float], gamma: Sequence[float], delta: Sequence[float], phi: Sequence[float],
+    tol: float = EVENT_TOL,
+) -> float:  # fmt: skip
+    """Minimum longitudinal margin of one gait given by its four sequences (valid,
+    unchecked): the phase route, as ``min_longitudinal_rows(..., reference=True)``."""
+    g = np.array((beta, gamma, delta, phi), dtype=np.float64)
+    return float(_gait_one(g, float(tol))[0])

@@ -38,7 +38,6 @@ __all__ = [
     "PhaseMargins",
     "SupportPhase",
     "convex_hull",
-    "crossing_pairs",
     "interference",
     "longitudinal_margin",
     "longitudinal_margin_sides",
@@ -212,68 +211,19 @@ def static_margin(points: list[Point]) -> float:
 
 
 # ------------------------------------------------------------- over the cycle
-def crossing_pairs(
-    delta: tuple[float, ...] | list[float],
-) -> tuple[list[tuple[int, int, float, float]], list[int]]:
-    """Left-right foot pairs ``(i, j, w_i, w_j)`` (indices, left first) whose segment
-    crosses the x axis at ``w_i x_i + w_j x_j``, and the indices of feet on the axis."""
-    n = len(delta)
-    pairs = [
-        (i, j, -delta[j] / (delta[i] - delta[j]), delta[i] / (delta[i] - delta[j]))
-        for i in range(n)
-        if delta[i] > 0.0
-        for j in range(n)
-        if delta[j] < 0.0
-    ]
-    return pairs, [i for i in range(n) if delta[i] == 0.0]
-
-
 def min_longitudinal_margin(gait: GaitFormula, tol: float = EVENT_TOL) -> float:
     """Minimum over the cycle of the longitudinal stability margin (Eq. 6, Eq. 33).
 
     In a phase of length g whose cross-section at its midpoint is ``[a, b]`` the
     margin falls linearly towards both ends, so the phase's minimum is
-    ``min(b, -a) - g / 2``.
+    ``min(b, -a) - g / 2``. Computed by the compiled engine's phase route
+    (``creep_env.engine``, the kernel every path shares; numba is imported on the first
+    call); ``margin_trace`` evaluates the same minimum from the patterns at both ends
+    of every phase, in plain Python.
     """
-    phi, beta, gamma, delta = gait.phi, gait.beta, gait.gamma, gait.delta
-    n = len(phi)
-    times = sorted([*phi, *((p + b) % 1.0 for p, b in zip(phi, beta, strict=True))])
-    m = len(times)
-    pairs, axis = crossing_pairs(delta)
-    best = math.inf
-    for k in range(m):
-        t0 = times[k]
-        t1 = times[k + 1] if k + 1 < m else times[0] + 1.0
-        g = t1 - t0
-        if g <= tol:
-            continue
-        mid = t0 + 0.5 * g
-        x = [0.0] * n
-        down = [False] * n
-        for i in range(n):
-            u = (mid - phi[i]) % 1.0
-            if u <= beta[i]:
-                down[i] = True
-                x[i] = gamma[i] - u
-        a = math.inf
-        b = -math.inf
-        for i, j, wi, wj in pairs:
-            if down[i] and down[j]:
-                c = wi * x[i] + wj * x[j]
-                if c < a:
-                    a = c
-                if c > b:
-                    b = c
-        if b == -math.inf:  # no foot down on one side: not straddling
-            return -math.inf
-        for i in axis:
-            if down[i]:
-                a = min(a, x[i])
-                b = max(b, x[i])
-        value = min(b, -a) - 0.5 * g
-        if value < best:
-            best = value
-    return best
+    from creep_env.engine import min_longitudinal_gait
+
+    return min_longitudinal_gait(gait.beta, gait.gamma, gait.delta, gait.phi, tol)
 
 
 def min_static_margin(gait: GaitFormula, tol: float = EVENT_TOL) -> float:

@@ -151,87 +151,102 @@ def _check_legs(legs: tuple[int, ...]) -> None:
         )
 
 
-def _build(legs: tuple[int, ...], beta: float, geometry: LegGeometry | None) -> _LP:
-    """Rows ``A[:, :-1] @ z + A[:, -1] * t <= b``; z = (gamma_1..n, p_1..p_{n-1}, s) and
-    t is the constant 1 (strides) or the stride lambda (absolute units)."""
-    n = len(legs)
-    nz = 2 * n
-    pos = {leg: k for k, leg in enumerate(legs)}
-    s_col, t_col = 2 * n - 1, 2 * n
+class _Rows:
+    """The LP's rows under construction: unit vectors of its variables and ``add``."""
 
-    def gamma(leg: int) -> FloatArray:
-        v = np.zeros(nz + 1)
-        v[leg - 1] = 1.0
+    def __init__(self, legs: tuple[int, ...]) -> None:
+        self.legs = legs
+        self.n = n = len(legs)
+        self.pos = {leg: k for k, leg in enumerate(legs)}
+        self.s_col, self.t_col = 2 * n - 1, 2 * n
+        self.unit_t = self._unit(self.t_col)
+        self.unit_s = self._unit(self.s_col)
+        self.rows: list[FloatArray] = []
+        self.rhs: list[float] = []
+        self.names: list[str] = []
+
+    def _unit(self, col: int) -> FloatArray:
+        v = np.zeros(2 * self.n + 1)
+        v[col] = 1.0
         return v
 
-    def p(k: int) -> FloatArray:  # touch-down time of s_k; p_0 = 0, p_n = 1 (next cycle)
-        v = np.zeros(nz + 1)
-        if k == n:
-            v[t_col] = 1.0
-        elif k > 0:
-            v[n + k - 1] = 1.0
-        return v
+    def gamma(self, leg: int) -> FloatArray:
+        return self._unit(leg - 1)
 
-    unit_t = np.zeros(nz + 1)
-    unit_t[t_col] = 1.0
-    unit_s = np.zeros(nz + 1)
-    unit_s[s_col] = 1.0
+    def p(self, k: int) -> FloatArray:
+        """Touchdown time of s_k; p_0 = 0, p_n = 1 (next cycle)."""
+        if k == 0:
+            return np.zeros(2 * self.n + 1)
+        return self.unit_t.copy() if k == self.n else self._unit(self.n + k - 1)
 
-    rows: list[FloatArray] = []
-    rhs: list[float] = []
-    names: list[str] = []
+    def add(self, row: FloatArray, bound: float, name: str) -> None:
+        self.rows.append(row)
+        self.rhs.append(bound)
+        self.names.append(name)
 
-    def add(row: FloatArray, bound: float, name: str) -> None:
-        rows.append(row)
-        rhs.append(bound)
-        names.append(name)
 
+def _margin_rows(lp: _Rows, beta: float) -> None:
+    """``s <=`` the front margin at each touchdown and the rear one at each lift-off."""
+    legs, n = lp.legs, lp.n
     for k in range(1, n + 1):  # swing phase of leg s_k (k = n: leg 1's swing, [beta, 1])
         swing = legs[k % n]
-        lift = p(k) - (1.0 - beta) * unit_t
-        land = p(k)
+        lift = lp.p(k) - (1.0 - beta) * lp.unit_t
+        land = lp.p(k)
         down = [leg for leg in legs if leg != swing]
 
         def x(leg: int, time: FloatArray, k: int = k) -> FloatArray:
             # elapsed stance time: t - p_j for legs placed earlier in this cycle,
             # t - p_j + 1 for legs placed in the previous cycle (j > k)
-            j = pos[leg]
-            elapsed = time - p(j) + (unit_t if j > k else 0.0)
-            return gamma(leg) - elapsed
+            j = lp.pos[leg]
+            elapsed = time - lp.p(j) + (lp.unit_t if j > k else 0.0)
+            return lp.gamma(leg) - elapsed
 
         left = [leg for leg in down if leg % 2 == 1]
         right = [leg for leg in down if leg % 2 == 0]
         front = 0.5 * (x(min(left), land) + x(min(right), land))
         rear = 0.5 * (x(max(left), lift) + x(max(right), lift))
-        add(unit_s - front, 0.0, f"front at touchdown of leg {swing}")
-        add(unit_s + rear, 0.0, f"rear at liftoff of leg {swing}")
+        lp.add(lp.unit_s - front, 0.0, f"front at touchdown of leg {swing}")
+        lp.add(lp.unit_s + rear, 0.0, f"rear at liftoff of leg {swing}")
+
+
+def _order_rows(lp: _Rows, beta: float) -> None:
+    """The event order of a creeping gait and Eq. 50-51 for every same-side pair."""
+    legs, n, p, gamma, pos = lp.legs, lp.n, lp.p, lp.gamma, lp.pos
     for k in range(1, n):
-        add(
-            (1.0 - beta) * unit_t - p(k) + p(k - 1),
+        lp.add(
+            (1.0 - beta) * lp.unit_t - p(k) + p(k - 1),
             0.0,
             f"liftoff of leg {legs[k]} after touchdown of leg {legs[k - 1]}",
         )
-    add(p(n - 1) - beta * unit_t, 0.0, f"touchdown of leg {legs[-1]} before liftoff of leg 1")
+    lp.add(p(n - 1) - beta * lp.unit_t, 0.0, f"touchdown of leg {legs[-1]} before liftoff of leg 1")
     for i in range(1, n + 1):
         for j in range(i + 2, n + 1, 2):  # same side, i ahead of j
             a, bpos = pos[i], pos[j]
             if a < bpos:  # clearance gamma_i - gamma_j - (p_b - p_a)
                 clearance = gamma(i) - gamma(j) - p(bpos) + p(a)
             else:  # i placed later: gamma_i - gamma_j + p_a - p_b - 1
-                clearance = gamma(i) - gamma(j) + p(a) - p(bpos) - unit_t
-            add(-clearance, 0.0, f"no interference of legs {i} and {j}")
+                clearance = gamma(i) - gamma(j) + p(a) - p(bpos) - lp.unit_t
+            lp.add(-clearance, 0.0, f"no interference of legs {i} and {j}")
+
+
+def _build(legs: tuple[int, ...], beta: float, geometry: LegGeometry | None) -> _LP:
+    """Rows ``A[:, :-1] @ z + A[:, -1] * t <= b``; z = (gamma_1..n, p_1..p_{n-1}, s) and
+    t is the constant 1 (strides) or the stride lambda (absolute units)."""
+    lp = _Rows(legs)
+    _margin_rows(lp, beta)
+    _order_rows(lp, beta)
     if geometry is not None:
-        for leg in range(1, n + 1):
+        for leg in range(1, lp.n + 1):
             lo, hi = geometry.workspace(leg)
-            add(gamma(leg), hi, f"leg {leg} touches down inside its workspace (x <= {hi:g})")
-            add(
-                beta * unit_t - gamma(leg),
+            lp.add(lp.gamma(leg), hi, f"leg {leg} touches down inside its workspace (x <= {hi:g})")
+            lp.add(
+                beta * lp.unit_t - lp.gamma(leg),
                 -lo,
                 f"leg {leg} lifts off inside its workspace (x >= {lo:g})",
             )
-    c = np.zeros(nz + 1)
-    c[s_col] = -1.0
-    return _LP(np.array(rows), np.array(rhs), c, tuple(names))
+    c = np.zeros(2 * lp.n + 1)
+    c[lp.s_col] = -1.0
+    return _LP(np.array(lp.rows), np.array(lp.rhs), c, tuple(lp.names))
 
 
 def _solve(lp: _LP) -> tuple[int, FloatArray | None, FloatArray | None, str]:

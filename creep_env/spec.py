@@ -293,6 +293,26 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
             "encoding",
             f"unknown encoding {spec.encoding!r}; choose one of {', '.join(ENCODING_NAMES)}",
         )
+    hi = _beta_checks(spec, out)
+    _reward_checks(spec, out)
+    _action_checks(spec, out)
+    geo = spec.geometry
+    if geo is not None and not isinstance(geo, LegGeometry):
+        raise SettingError("geometry", f"geometry must be a LegGeometry, got {type(geo).__name__}")
+    geo = LegGeometry.default(out["n_legs"]) if geo is None else geo
+    if geo.n_legs != out["n_legs"]:
+        raise SettingError(
+            "geometry", f"geometry has {geo.n_legs} legs but n_legs = {out['n_legs']}"
+        )
+    check_geometry(geo, hi)
+    out["geometry"] = geo
+    out["full_info"] = _flag("full_info", spec.full_info)
+    out["static_info"] = _flag("static_info", spec.static_info)
+    return out
+
+
+def _beta_checks(spec: TaskSpec, out: dict[str, Any]) -> float:
+    """``beta`` and ``beta_range`` into ``out``; returns the largest duty factor."""
     out["beta"] = _number("beta", spec.beta)
     if not 0.0 < out["beta"] < 1.0:
         raise SettingError("beta", _BETA_RANGE.format(name="beta", b=out["beta"]))
@@ -301,6 +321,11 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
     lo = out["beta"] if out["beta_range"] is None else out["beta_range"][0]
     hi = out["beta"] if out["beta_range"] is None else out["beta_range"][1]
     check_beta(spec, lo, "beta" if out["beta_range"] is None else "beta_range")
+    return float(hi)
+
+
+def _reward_checks(spec: TaskSpec, out: dict[str, Any]) -> None:
+    """``reward``, ``margin_floor`` and ``stride_length`` (into ``out``)."""
     if spec.reward not in REWARD_KINDS:
         raise SettingError(
             "reward", f"reward = {spec.reward!r}; choose one of {', '.join(REWARD_KINDS)}"
@@ -316,6 +341,10 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
             raise SettingError(
                 "stride_length", f"stride_length = {out['stride_length']} must be > 0"
             )
+
+
+def _action_checks(spec: TaskSpec, out: dict[str, Any]) -> None:
+    """The encodings' options ``snap_tol``, ``phase_actions`` and ``key_actions``."""
     out["snap_tol"] = check_snap_tol(spec.snap_tol)
     if spec.phase_actions not in PHASE_ACTIONS:
         raise SettingError(
@@ -339,19 +368,6 @@ def _checks(spec: TaskSpec) -> dict[str, Any]:
             f"key_actions = {spec.key_actions!r} is for the ordered encoding; the raw one "
             "has no sort keys (leave it 'clip')",
         )
-    geo = spec.geometry
-    if geo is not None and not isinstance(geo, LegGeometry):
-        raise SettingError("geometry", f"geometry must be a LegGeometry, got {type(geo).__name__}")
-    geo = LegGeometry.default(out["n_legs"]) if geo is None else geo
-    if geo.n_legs != out["n_legs"]:
-        raise SettingError(
-            "geometry", f"geometry has {geo.n_legs} legs but n_legs = {out['n_legs']}"
-        )
-    check_geometry(geo, hi)
-    out["geometry"] = geo
-    out["full_info"] = _flag("full_info", spec.full_info)
-    out["static_info"] = _flag("static_info", spec.static_info)
-    return out
 
 
 # ------------------------------------------------------------------ docs

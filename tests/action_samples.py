@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from creep_env.envs.fast import ORDERED_MIN_SWING
-
 
 def ordered_actions(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
     """Uniform actions (some outside the box), half the gap weights zero (singular), some
@@ -27,10 +25,11 @@ def ordered_actions(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
 
 def ordered_betas(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
     """Duty factors of creeping n-leg gaits, a fifth of them at awkward values: the
-    threshold 1 - 1/n, round ones, and next to 1 where the specialised paths hand over."""
+    threshold 1 - 1/n, round ones, and next to 1 (where
+    clamped touchdown times tie)."""
     lo = 1.0 - 1.0 / n
     beta = rng.uniform(lo, 1.0, size)
-    special = [lo, 0.8, 0.9, 0.95, 0.99, 1.0 - ORDERED_MIN_SWING, 0.9999999, 1.0]
+    special = [lo, 0.8, 0.9, 0.95, 0.99, 1.0 - 1e-6, 0.9999999, 1.0]
     pick = rng.random(size) < 0.2
     beta[pick] = rng.choice([b for b in special if b >= lo], int(pick.sum()))
     return beta

@@ -20,9 +20,8 @@ from gymnasium.utils.env_checker import check_env
 import creep_env
 from creep_env import GaitFormula, interference, min_longitudinal_margin, min_static_margin
 from creep_env.envs import ENV_ID, ENV_IDS, MUJOCO_ENV_ID
-from creep_env.envs.creeping_gait import CreepingGaitEnv
+from creep_env.envs.creeping_gait import CreepingGaitEnv, GaitTask
 from creep_env.envs.encodings import make_encoding
-from creep_env.envs.fast import evaluate
 from creep_env.geometry import LegGeometry
 from creep_env.spec import TaskSpec
 
@@ -343,10 +342,14 @@ def test_lean_info() -> None:
 
 
 @pytest.mark.parametrize("n_legs", [4, 6])
-def test_fast_evaluator_matches_library(n_legs: int) -> None:
+def test_task_evaluate_matches_library(n_legs: int) -> None:
     rng = np.random.default_rng(9)
     raw = make_encoding("raw", n_legs)
     ordered = make_encoding("ordered", n_legs)
+    tasks = [
+        GaitTask(n_legs=n_legs, encoding=e, static_info=True, full_info=False)
+        for e in ("ordered", "raw")
+    ]
     n_singular = 0
     for k in range(400):
         if k % 2:
@@ -357,15 +360,15 @@ def test_fast_evaluator_matches_library(n_legs: int) -> None:
             a = rng.uniform(-1, 1, ordered.dim)
             a[n_legs - 1 : 2 * n_legs - 1][rng.random(n_legs) < 0.5] = -1.0  # singular gaps
             gait = ordered.decode(a, beta)
-        m, st, creeping, singular, seq = evaluate(
-            beta, list(gait.gamma), list(gait.delta), list(gait.phi), static=True
-        )
-        assert m == min_longitudinal_margin(gait)
-        assert st == min_static_margin(gait)
-        assert creeping == gait.is_creeping
-        assert singular == gait.is_singular
-        assert seq == gait.sequence
-        n_singular += singular
+        task = tasks[k % 2]
+        _, info = task.evaluate(beta, list(gait.gamma), list(gait.delta), list(gait.phi))
+        m, st = min_longitudinal_margin(gait), min_static_margin(gait)
+        assert info["margin_longitudinal"] == (m if math.isfinite(m) else None)
+        assert info["margin_static"] == (st if math.isfinite(st) else None)
+        assert info["creeping"] == gait.is_creeping
+        assert info["singular"] == gait.is_singular
+        assert info["sequence"] == gait.sequence
+        n_singular += info["singular"]
     assert n_singular > 50
 
 

@@ -102,10 +102,10 @@ def test_vector_equals_single_on_same_actions(encoding: str, reward_kind: str) -
     ids=str,
 )
 def test_vector_default_path_equals_single_env_bitwise(kwargs: dict[str, Any]) -> None:
-    """The ordered encoding's batched specialised path (``fast_batch``) gives the single
-    env's rewards bit for bit (its general fallback near beta = 1: to 1e-12)."""
+    """The ordered encoding's batched path (``engine.ordered_rows``) gives the single
+    env's rewards, sequences and flags bit for bit, at any beta."""
     venv = make_vec(300, full_info=False, **kwargs)
-    assert venv._ordered is not None
+    assert venv._ordered
     env = gym.make(ENV_ID, full_info=False, **kwargs)
     rng = np.random.default_rng(2)
     _, info = venv.reset(seed=1)
@@ -120,10 +120,7 @@ def test_vector_default_path_equals_single_env_bitwise(kwargs: dict[str, Any]) -
         for k in range(venv.num_envs):
             env.reset(options={"beta": float(betas[k])})
             _, r, *_, i = env.step(acts[k])
-            if 1.0 - betas[k] >= 1e-6:
-                assert rewards[k] == r
-            else:
-                assert rewards[k] == pytest.approx(float(r), abs=1e-12)
+            assert rewards[k] == r
             legs = "".join(str(x) for x in final["sequence_legs"][k])
             assert i["sequence"] == legs and final["floored"][k] == i["floored"]
             if i["regret"] is not None:

@@ -66,7 +66,7 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_no_import_cycles() -> None:
     graph = _import_graph()
-    assert "creep_env.margins" in graph["creep_env.envs.fast"]  # the scan sees imports
+    assert "creep_env.engine" in graph["creep_env.envs.vector"]  # the scan sees imports
     cycle = _cycle(graph)
     assert cycle is None, " -> ".join(cycle or [])
 

@@ -11,10 +11,11 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from creep_env.envs.encodings import Encoding, OrderedEncoding, make_encoding
-from creep_env.envs.fast import Evaluator, OrderedEvaluator
+from creep_env.engine import gait_summary, ordered_gait
+from creep_env.envs.encodings import KEY_FREE_BOUND, Encoding, make_encoding
 from creep_env.gait import EVENT_TOL, GaitFormula, gait_name, sequence_string
 from creep_env.geometry import regular_min_clearance
+from creep_env.margins import min_static_margin
 from creep_env.spec import (
     RewardKind,
     TaskSpec,
@@ -114,10 +115,15 @@ class GaitTask:
         self._continued = spec.reward == "longitudinal_continued"
         """Non-straddling gaits get ``creep_env.continuation``'s finite value, not -inf."""
         self._delta = self.encoding.delta
-        self._evaluator = Evaluator(self.encoding.delta)
-        self._ordered = (
-            OrderedEvaluator(self.encoding.delta) if spec.encoding == "ordered" else None
-        )
+        enc = self.encoding
+        self.decoder_rows = np.array([enc.placement_lo, enc.placement_span, enc.delta])
+        """Workspace rear ends, lengths and lateral positions (the compiled decoder's)."""
+        self.key_bound = KEY_FREE_BOUND if getattr(enc, "key_actions", "clip") == "free" else 1.0
+        """The sort keys' bound (``key_actions="free"``), for the compiled decoder."""
+        self._gait_buf = np.zeros((4, self.n_legs))
+        self._order_buf = np.zeros(self.n_legs - 1, dtype=np.int64)
+        self._compiled_ordered = spec.encoding == "ordered" and not self.want_static
+        """The step runs ``creep_env.engine.ordered_gait`` (decoder and kernel compiled)."""
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
         # per-task caches of the pure functions of (sequence, beta) below
         self._optimum_cached = functools.lru_cache(_CACHE_SIZE)(self._optimum)
@@ -263,42 +269,45 @@ class GaitTask:
         """Reward and info of ``action`` at duty factor ``beta`` (the step path): clipped,
         decoded and evaluated exactly as ``evaluate(beta, *encoding.decode(...))``.
 
-        For the ordered encoding without the static margin this runs
-        ``OrderedEvaluator`` (bit-identical to the general evaluator, a fraction of its
-        cost); otherwise the general one.
+        The ordered encoding without the static margin runs the compiled decoder in
+        front of the engine's kernel (``creep_env.engine.ordered_gait``, the same
+        operations) for a 1-D float array; anything else goes through
+        ``Encoding.clean`` (which raises for bad actions) and ``evaluate``.
         """
+        if (
+            self._compiled_ordered
+            and type(action) is np.ndarray
+            and action.ndim == 1
+            and action.dtype.char in "fd"
+            and action.shape[0] == self.encoding.dim
+            and action.flags.c_contiguous
+        ):
+            gait, order = self._gait_buf, self._order_buf
+            m_long, up, singular = ordered_gait(
+                action, beta, self.decoder_rows, gait, order, self.key_bound
+            )
+            if m_long == m_long:  # nan: a non-finite entry, for clean to report
+                seq = _order_sequence(tuple(order.tolist()))
+                gamma, phi = gait[1].tolist(), gait[3].tolist()
+                return self._result(beta, gamma, phi, m_long, None, up <= 1, singular, seq)
         enc = self.encoding
-        acts = enc.clean(action)
-        ordered = self._ordered
-        if ordered is not None and isinstance(enc, OrderedEncoding) and not self.want_static:
-            c = enc.beta_constants(beta)
-            if self.n_legs == 4:
-                res = ordered.quadruped_step(acts, c)
-                if res is None:
-                    gamma, phi = enc.decode_floats(acts, beta)
-                    return self.evaluate(beta, gamma, enc.delta, phi)
-                gamma, phi, order, m_long, singular = res
-            else:
-                gamma, phi, order, times = enc.decode_order(acts, beta)
-                res2 = ordered(beta, gamma, phi, order, times)
-                if res2 is None:
-                    return self.evaluate(beta, gamma, enc.delta, phi)
-                m_long, singular = res2
-            seq = _order_sequence(order)
-            return self._result(beta, gamma, phi, m_long, None, True, singular, seq)
-        gamma, phi = enc.decode_floats(acts, beta)
+        gamma, phi = enc.decode_floats(enc.clean(action), beta)
         return self.evaluate(beta, gamma, enc.delta, phi)
 
     def evaluate(
         self, beta: float, gamma: list[float], delta: list[float], phi: list[float]
     ) -> tuple[float, dict[str, Any]]:
-        """Reward and info of the regular gait ``(beta, gamma, delta, phi)`` (lists)."""
-        want_static = self.want_static
-        fast = self._evaluator if delta == self._evaluator.delta else Evaluator(delta)
-        m_long, m_static, creeping, singular, seq = fast(beta, gamma, phi, want_static)
-        return self._result(
-            beta, gamma, phi, m_long, m_static, creeping, singular, seq, list(delta)
-        )
+        """Reward and info of the regular gait ``(beta, gamma, delta, phi)`` (lists): the
+        engine's kernel (``creep_env.engine.gait_summary``) for the longitudinal margin
+        and the flags, ``margins.min_static_margin`` when the static margin is wanted."""
+        n = len(phi)
+        m_long, up, singular = gait_summary(np.array(([beta] * n, gamma, delta, phi)))
+        m_static = None
+        if self.want_static:
+            m_static = min_static_margin(GaitFormula(beta, gamma, delta, phi))
+        order = tuple(sorted(range(1, n), key=lambda i: (phi[i], i)))
+        seq = _order_sequence(order)
+        return self._result(beta, gamma, phi, m_long, m_static, up <= 1, singular, seq, list(delta))
 
     def _episode_constants(
         self, beta: float

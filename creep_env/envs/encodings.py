@@ -143,7 +143,6 @@ class Encoding(ABC):
         self.placement_span: FloatArray = np.array(self._span, dtype=np.float64)
         """Length ``hi_i - lo_i`` of each leg's workspace."""
         self._delta_arr = np.array(self.delta, dtype=np.float64)
-        self._consts: tuple[float, float, float, list[float], list[float]] | None = None
 
     @abstractmethod
     def _dim(self) -> int: ...
@@ -348,57 +347,31 @@ class OrderedEncoding(Encoding):
         )
 
     def decode_floats(self, acts: list[float], beta: float) -> tuple[list[float], list[float]]:
-        gamma, phi, _, _ = self.decode_order(acts, beta)
+        gamma, phi, _ = self.decode_order(acts, beta)
         return gamma, phi
-
-    def beta_constants(self, beta: float) -> tuple[float, float, float, list[float], list[float]]:
-        """``(beta, 1 - beta, 1 - n (1 - beta), lo_i + beta, span_i - beta)``, cached for the
-        last beta (the single environment's episodes usually share one)."""
-        c = self._consts
-        if c is None or c[0] != beta:
-            air = 1.0 - beta
-            c = (
-                beta,
-                air,
-                1.0 - self.n_legs * air,
-                [lo + beta for lo in self._lo],
-                [span - beta for span in self._span],
-            )
-            self._consts = c
-        return c
 
     def decode_order(
         self, acts: list[float], beta: float
-    ) -> tuple[list[float], list[float], tuple[int, ...], list[float]]:
-        """``(gamma, phi, order, times)`` from a cleaned action: ``order`` holds the leg
-        indices (0-based) of legs 2..n in touchdown order and ``times`` their touchdown
-        times after leg 1's (``times[0] = 0``); ``decode_floats`` is its first two
-        entries. (The quadruped's step runs ``fast.OrderedEvaluator.quadruped_step``,
-        the same arithmetic unrolled.)"""
+    ) -> tuple[list[float], list[float], tuple[int, ...]]:
+        """``(gamma, phi, order)`` from a cleaned action: ``order`` holds the leg indices
+        (0-based) of legs 2..n in ascending key order; ``decode_floats`` is its first two
+        entries. (The environments' step runs ``creep_env.engine``'s compiled decoder,
+        the same operations.)"""
         n = self.n_legs
-        c = self._consts
-        if c is None or c[0] != beta:
-            c = self.beta_constants(beta)
-        _, air, free, lo_beta, span_beta = c
+        air = 1.0 - beta
+        free = 1.0 - n * air
         order = tuple(i for _, i in sorted(zip(acts[: n - 1], range(1, n), strict=True)))
         raw = [(a + 1.0) * 0.5 for a in acts[n - 1 : 2 * n - 1]]
         total = 0.0
         for r in raw:
             total += r
         phi = [0.0] * n
-        times = [0.0] * n
         t = 0.0
         for k in range(n - 1):
             w = 1.0 / n if total == 0.0 else raw[k] / total
             t = t + (air + w * free)
-            tk = t if t < 1.0 else _BELOW_ONE
-            phi[order[k]] = tk
-            times[k + 1] = tk
-        gamma = [
-            lb + sb * ((a + 1.0) * 0.5)
-            for lb, sb, a in zip(lo_beta, span_beta, acts[2 * n - 1 :], strict=True)
-        ]
-        return gamma, phi, order, times
+            phi[order[k]] = t if t < 1.0 else _BELOW_ONE
+        return self._gamma(acts[2 * n - 1 :], beta), phi, order
 
     def _decode_arrays(self, acts: FloatArray, beta: FloatArray) -> tuple[FloatArray, FloatArray]:
         n = self.n_legs

@@ -1,12 +1,11 @@
 """Native vector form of ``creep_env/CreepingGait-v0``: N gait designs per step, no loop
 over environments.
 
-Default path (ordered encoding, longitudinal reward, ``full_info=False``):
-``fast_batch.OrderedBatchEvaluator``, the single environment's decoder and
-``fast.OrderedEvaluator`` vectorised, so the rewards are the single environment's bit for
-bit (rows with ``1 - beta < 1e-6`` go to ``creep_env.batch``); with a fixed beta its
-per-beta constants are scalars. Otherwise (raw encoding, static reward, ``full_info``):
-``Encoding.decode_batch`` + ``creep_env.batch.batch_min_longitudinal_margin``.
+Ordered encoding: ``creep_env.engine.ordered_rows``, the single environment's compiled
+decoder and kernel run row by row in one call, so margins, gaits and sequences are the
+single environment's bit for bit. Raw encoding: ``Encoding.decode_batch`` (bit-identical
+to the single decoder) + ``creep_env.batch.batch_min_longitudinal_margin`` (the same
+engine; its critical-instant route agrees with the single env to 1e-12).
 
 ``gym.make_vec("creep_env/CreepingGait-v0", num_envs=N,
 vectorization_mode="vector_entry_point", **env_kwargs)`` builds it; it takes the single
@@ -63,9 +62,9 @@ from numpy.typing import NDArray
 
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.continuation import continue_margins
+from creep_env.engine import ordered_rows
 from creep_env.envs.creeping_gait import GaitTask
 from creep_env.envs.encodings import OrderedEncoding, sequence_legs_batch
-from creep_env.envs.fast_batch import OrderedBatchEvaluator
 from creep_env.gait import EVENT_TOL, GaitFormula
 from creep_env.geometry import regular_min_clearance
 from creep_env.margins import min_static_margin
@@ -136,12 +135,9 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         self._beta: FloatArray | None = None
         self._beta_scalar: float | None = None
         """The common duty factor of the current episodes when all share one (fast path)."""
-        self._ordered: OrderedBatchEvaluator | None = None
-        if isinstance(self.encoding, OrderedEncoding):
-            try:
-                self._ordered = OrderedBatchEvaluator(self.encoding)
-            except ValueError:  # lateral positions other than Eq. 23's: general path
-                self._ordered = None
+        self._ordered = isinstance(self.encoding, OrderedEncoding)
+        self._geo = self.task.decoder_rows
+        self._key_bound = self.task.key_bound
         self._fixed_optimum: tuple[float, float] | None = None
 
     def _contexts(self, options: dict[str, Any] | None) -> FloatArray:
@@ -230,17 +226,16 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         task = self.task
         beta_scalar = self._beta_scalar
         slow = task.reward_kind == "static" or self.full_info
-        ordered = self._ordered
         continued = task.reward_kind == "longitudinal_continued"
-        if ordered is not None and not slow and not continued:
-            m_long, seq_legs = ordered(actions, beta, beta_scalar)
+        if self._ordered:
+            acts = self._actions(actions)
+            m_long, (b, g, d, p), seq_legs = ordered_rows(acts, beta, self._geo, self._key_bound)
         else:
             b, g, d, p = self.encoding.decode_batch(actions, beta)
             m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)
             seq_legs = sequence_legs_batch(p)
         bad = None
         if task.check_interference:  # overlapping workspaces: Eq. 50-51 per gait
-            b, g, d, p = self.encoding.decode_batch(actions, beta)
             bad = regular_min_clearance(b, g, p) < -EVENT_TOL
             m_long = np.where(bad, -np.inf, m_long)
         final: dict[str, Any] = {"beta": beta, "margin_longitudinal": m_long}
@@ -273,6 +268,16 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         for key in list(final):
             final[f"_{key}"] = np.ones(n, dtype=np.bool_)
         return reward, final
+
+    def _actions(self, actions: Any) -> NDArray[Any]:
+        """``actions`` as an ``(N, dim)`` array of numbers (not copied)."""
+        act = np.asarray(actions)
+        shape = (self.num_envs, self.encoding.dim)
+        if act.shape != shape:
+            raise ValueError(f"actions must have shape {shape}, got {act.shape}")
+        if act.dtype.kind not in "fiub":
+            raise ValueError(f"actions must be numbers, got dtype {act.dtype}")
+        return act
 
     def _optima(self, beta: FloatArray, beta_scalar: float | None = None) -> FloatArray:
         task = self.task

@@ -25,8 +25,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.evaluate import oracle_best
-from creep_env.envs.encodings import make_encoding
-from creep_env.envs.fast_batch import OrderedBatchEvaluator
+from creep_env.engine import ordered_rows
+from creep_env.envs.encodings import KEY_FREE_BOUND, OrderedEncoding, make_encoding
 from creep_env.geometry import LegGeometry
 
 BETAS = (0.85, 0.90, 0.95)
@@ -36,13 +36,15 @@ N_LEGS = 6
 
 
 def _stats(
-    ev: OrderedBatchEvaluator, acts: NDArray[np.float64], beta: float, best: list[str], opt: float
+    enc: OrderedEncoding, acts: NDArray[np.float64], beta: float, best: list[str], opt: float
 ) -> tuple[float, float, float]:
     hits = wave = 0
     top = -math.inf
     for lo in range(0, len(acts), 65_536):
         chunk = acts[lo : lo + 65_536]
-        m, seq = ev(chunk, np.full(len(chunk), beta), beta)
+        geo = np.array([enc.placement_lo, enc.placement_span, enc.delta])
+        bound = KEY_FREE_BOUND if enc.key_actions == "free" else 1.0
+        m, _, seq = ordered_rows(chunk, np.full(len(chunk), beta), geo, bound)
         names = ["".join(map(str, s)) for s in seq]
         is_best = np.array([s in best for s in names])
         wave += sum(s == "164253" for s in names)
@@ -72,11 +74,11 @@ def main() -> None:
         opt, best = answer.margin, list(answer.sequences)
         for keys in ("clip", "free"):
             enc = make_encoding("ordered", N_LEGS, key_actions=keys)
-            ev = OrderedBatchEvaluator(enc)  # type: ignore[arg-type]
+            assert isinstance(enc, OrderedEncoding)
             low, high = enc.action_space.low.astype(float), enc.action_space.high.astype(float)
             corners = np.array(list(itertools.product((0, 1), repeat=enc.dim)), dtype=float)
             c = low + (high - low) * corners
-            _, c_hits, c_best = _stats(ev, c, beta, best, opt)
+            _, c_hits, c_best = _stats(enc, c, beta, best, opt)
             draws = {
                 "uniform on the box": rng.uniform(low, high, (N, enc.dim)),
                 "PPO's initial policy": np.clip(
@@ -84,7 +86,7 @@ def main() -> None:
                 ),
             }
             for name, acts in draws.items():
-                wave, hits, top = _stats(ev, acts, beta, best, opt)
+                wave, hits, top = _stats(enc, acts, beta, best, opt)
                 print(
                     f"| {beta:.2f} | {keys} | {name} | {wave:.3%} | {hits:.4%} | {top:.4f} | "
                     f"{c_hits * len(c):.0f} of {len(c)} | {c_best:.4f} |"
