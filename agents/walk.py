@@ -59,13 +59,15 @@ def run_episode(
 ) -> dict[str, Any]:
     """One episode of ``policy`` (obs -> action) in the single walking env."""
     obs, _ = env.reset(seed=seed, options=options)
-    total, done, info = 0.0, False, {}
+    total, done, info, steps = 0.0, False, {}, 0
     while not done:
         obs, r, done, _, info = env.step(policy(obs))
         total += float(r)
+        steps += 1
     opt = info["optimum"]
     return {
         "return": total,
+        "steps": steps,
         "ratio": total / opt if opt else None,
         "sequence": info["sequence"],
         "periodic": bool(info["periodic"]),

@@ -445,16 +445,6 @@ class WalkSpec:
         for name, value in _walk_checks(self).items():
             object.__setattr__(self, name, value)
 
-    @property
-    def leg_geometry(self) -> LegGeometry:
-        """``geometry`` (never None after construction)."""
-        assert self.geometry is not None
-        return self.geometry
-
-    def replace(self, **changes: Any) -> WalkSpec:
-        """A copy with some settings changed (checked again)."""
-        return replace(self, **changes)
-
     @classmethod
     def from_kwargs(
         cls, kwargs: Mapping[str, Any], *, exclude: Iterable[str] = (), who: str = "the task"

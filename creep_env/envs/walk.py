@@ -114,7 +114,8 @@ class WalkTask:
     def __init__(self, spec: WalkSpec) -> None:
         self.spec = spec
         """The validated settings."""
-        self.beta, self.n_legs, self.geometry = spec.beta, spec.n_legs, spec.leg_geometry
+        assert spec.geometry is not None  # WalkSpec fills in the default
+        self.beta, self.n_legs, self.geometry = spec.beta, spec.n_legs, spec.geometry
         self.warmup, self.window, self.start = spec.warmup, spec.window, spec.start
         self.margin_floor = spec.margin_floor
         n = self.n_legs

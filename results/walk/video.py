@@ -2,8 +2,8 @@
 
 ``python results/walk/video.py RUN [--out DIR]``: the deterministic policy of
 ``RUN/model.zip`` (``creep train --config configs/ppo_walk.yaml``) from the centre start,
-one episode,
-recorded as ``DIR/<run>-episode-0.mp4`` (not committed: run it) and six frames of it as
+one episode, recorded as ``DIR/<run>-episode-0.mp4`` (``results/walk/make.sh`` writes
+them to ``results/walk/video/``, tens of KB each) and six frames of it as
 ``results/walk/frames_<run>.png``. ``RUN`` may also be ``eq78``: the scripted Eq. 78
 crawl at its longest stroke (``--beta``).
 """
