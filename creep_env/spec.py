@@ -346,28 +346,29 @@ def _reward_checks(spec: TaskSpec, out: dict[str, Any]) -> None:
 def _action_checks(spec: TaskSpec, out: dict[str, Any]) -> None:
     """The encodings' options ``snap_tol``, ``phase_actions`` and ``key_actions``."""
     out["snap_tol"] = check_snap_tol(spec.snap_tol)
-    if spec.phase_actions not in PHASE_ACTIONS:
+    check_action_option("phase_actions", spec.phase_actions, spec.encoding)
+    check_action_option("key_actions", spec.key_actions, spec.encoding)
+
+
+_ACTION_OPTIONS = {
+    "phase_actions": (PHASE_ACTIONS, "raw", "ordered", "phase actions"),
+    "key_actions": (KEY_ACTIONS, "ordered", "raw", "sort keys"),
+}
+
+
+def check_action_option(name: str, value: str, encoding: str) -> str:
+    """``phase_actions`` or ``key_actions``: one of its values, and other than "clip"
+    only for the encoding it belongs to (the encodings check with it too)."""
+    choices, owner, other, what = _ACTION_OPTIONS[name]
+    if value not in choices:
+        raise SettingError(name, f"{name} = {value!r}; choose one of {', '.join(choices)}")
+    if value != "clip" and encoding != owner:
         raise SettingError(
-            "phase_actions",
-            f"phase_actions = {spec.phase_actions!r}; choose one of {', '.join(PHASE_ACTIONS)}",
+            name,
+            f"{name} = {value!r} is for the {owner} encoding; the {other} one has no {what} "
+            "(leave it 'clip')",
         )
-    if spec.phase_actions != "clip" and spec.encoding != "raw":
-        raise SettingError(
-            "phase_actions",
-            f"phase_actions = {spec.phase_actions!r} is for the raw encoding; the ordered one "
-            "has no phase actions (leave it 'clip')",
-        )
-    if spec.key_actions not in KEY_ACTIONS:
-        raise SettingError(
-            "key_actions",
-            f"key_actions = {spec.key_actions!r}; choose one of {', '.join(KEY_ACTIONS)}",
-        )
-    if spec.key_actions != "clip" and spec.encoding != "ordered":
-        raise SettingError(
-            "key_actions",
-            f"key_actions = {spec.key_actions!r} is for the ordered encoding; the raw one "
-            "has no sort keys (leave it 'clip')",
-        )
+    return value
 
 
 # ------------------------------------------------------------------ docs

@@ -72,8 +72,7 @@ from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.spec import (
     DEFAULT_SNAP_TOL,
-    KEY_ACTIONS,
-    PHASE_ACTIONS,
+    check_action_option,
     check_n_legs,
     check_snap_tol,
 )
@@ -143,6 +142,8 @@ class Encoding(ABC):
         self.placement_span: FloatArray = np.array(self._span, dtype=np.float64)
         """Length ``hi_i - lo_i`` of each leg's workspace."""
         self._delta_arr = np.array(self.delta, dtype=np.float64)
+        self.lead_bound = 1.0
+        """Bound of the first n - 1 action components (1: clipped to the box)."""
 
     @abstractmethod
     def _dim(self) -> int: ...
@@ -158,6 +159,18 @@ class Encoding(ABC):
         Raises:
             ValueError: wrong size, or a non-finite entry.
         """
+        if self.lead_bound != 1.0:  # an option unbounds the first n - 1 components
+            try:
+                a = np.array(action, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ValueError(f"action must be an array of numbers, got {action!r}") from None
+            if a.shape != (self.dim,):
+                raise ValueError(
+                    f"action must have shape ({self.dim},), got {np.shape(action)} "
+                    f"({self.name} encoding, {self.n_legs} legs)"
+                )
+            row: list[float] = self.clean_batch(a.reshape(1, -1))[0].tolist()
+            return row
         if type(action) is np.ndarray:
             vals = action.tolist()
             # the usual case, a 1-D float array; a finite sum means finite entries
@@ -190,14 +203,34 @@ class Encoding(ABC):
         return out
 
     def clean_batch(self, actions: ArrayLike) -> FloatArray:
-        """``(B, dim)`` float64 copy of ``actions``, clipped; raises like ``clean``."""
+        """``(B, dim)`` float64 copy of ``actions``, clipped (the first n - 1 components
+        read by ``_read_lead`` where an option unbounds them); raises like ``clean``."""
         a = np.array(actions, dtype=np.float64)
         if a.ndim != 2 or a.shape[1] != self.dim:
             raise ValueError(f"actions must have shape (B, {self.dim}), got {a.shape}")
         if not np.isfinite(a).all():
             raise ValueError("actions have non-finite entries")
-        np.clip(a, -1.0, 1.0, out=a)
+        if self.lead_bound == 1.0:
+            np.clip(a, -1.0, 1.0, out=a)
+            return a
+        k = self.n_legs - 1
+        np.clip(a[:, :k], -self.lead_bound, self.lead_bound, out=a[:, :k])
+        self._read_lead(a[:, :k])
+        np.clip(a[:, k:], -1.0, 1.0, out=a[:, k:])
         return a
+
+    def _unbound_lead(self, bound: float) -> None:
+        """Bounds ``+-bound`` for the first n - 1 action components (sort keys or
+        phases), read by ``_read_lead`` instead of clipped to ``[-1, 1]``."""
+        k = self.n_legs - 1
+        low = np.array([-bound] * k + [-1.0] * (self.dim - k), dtype=np.float32)
+        self.action_space = spaces.Box(low, -low, dtype=np.float32)
+        self.lead_bound = bound
+
+    def _read_lead(self, lead: FloatArray) -> None:
+        """The first n - 1 components (clipped to ``+-lead_bound``) mapped into
+        ``[-1, 1]`` in place, for an encoding with unbounded lead components."""
+        raise NotImplementedError
 
     # ------------------------------------------------------------ placements
     def _gamma(self, acts: list[float], beta: float) -> list[float]:
@@ -292,48 +325,14 @@ class OrderedEncoding(Encoding):
     name = "ordered"
 
     def __init__(self, n_legs: int, geometry: LegGeometry, key_actions: str = "clip") -> None:
-        if key_actions not in KEY_ACTIONS:
-            raise ValueError(
-                f"key_actions = {key_actions!r}; choose one of {', '.join(KEY_ACTIONS)}"
-            )
-        self.key_actions = key_actions
+        self.key_actions = check_action_option("key_actions", key_actions, "ordered")
         super().__init__(n_legs, geometry)
         if key_actions == "free":
-            k = n_legs - 1
-            low = np.array([-KEY_FREE_BOUND] * k + [-1.0] * (2 * n_legs), dtype=np.float32)
-            self.action_space = spaces.Box(low, -low, dtype=np.float32)
+            self._unbound_lead(KEY_FREE_BOUND)
 
-    def clean(self, action: Any) -> list[float]:
-        """As ``Encoding.clean``; with ``key_actions="free"`` the keys are clipped to
-        ``+-KEY_FREE_BOUND`` and divided by it."""
-        if self.key_actions == "clip":
-            return super().clean(action)
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"action must be an array of numbers, got {action!r}") from None
-        out: list[float] = self.clean_batch(a.reshape(1, -1) if a.ndim == 1 else a)[0].tolist()
-        return out
-
-    def clean_batch(self, actions: ArrayLike) -> FloatArray:
-        """As ``Encoding.clean_batch``, keys scaled with ``key_actions="free"``."""
-        a = super().clean_batch(actions) if self.key_actions == "clip" else self._free(actions)
-        return a
-
-    def _free(self, actions: ArrayLike) -> FloatArray:
-        a = np.array(actions, dtype=np.float64)
-        if a.ndim != 2 or a.shape[1] != self.dim:
-            raise ValueError(
-                f"action must have shape ({self.dim},), got {np.shape(actions)} "
-                f"({self.name} encoding, {self.n_legs} legs)"
-            )
-        if not np.isfinite(a).all():
-            raise ValueError("actions have non-finite entries")
-        k = self.n_legs - 1
-        np.clip(a[:, :k], -KEY_FREE_BOUND, KEY_FREE_BOUND, out=a[:, :k])
-        a[:, :k] /= KEY_FREE_BOUND
-        np.clip(a[:, k:], -1.0, 1.0, out=a[:, k:])
-        return a
+    def _read_lead(self, lead: FloatArray) -> None:
+        """``key_actions="free"``: the keys divided by ``KEY_FREE_BOUND``."""
+        lead /= KEY_FREE_BOUND
 
     def _dim(self) -> int:
         return 3 * self.n_legs - 1
@@ -437,46 +436,14 @@ class RawEncoding(Encoding):
         phase_actions: str = "clip",
     ) -> None:
         self.snap_tol = check_snap_tol(snap_tol)
-        if phase_actions not in PHASE_ACTIONS:
-            raise ValueError(
-                f"phase_actions = {phase_actions!r}; choose one of {', '.join(PHASE_ACTIONS)}"
-            )
-        self.phase_actions = phase_actions
+        self.phase_actions = check_action_option("phase_actions", phase_actions, "raw")
         super().__init__(n_legs, geometry)
         if phase_actions == "wrap":
-            k = n_legs - 1
-            low = np.array([-PHASE_WRAP_BOUND] * k + [-1.0] * n_legs, dtype=np.float32)
-            self.action_space = spaces.Box(low, -low, dtype=np.float32)
+            self._unbound_lead(PHASE_WRAP_BOUND)
 
-    def clean(self, action: Any) -> list[float]:
-        """As ``Encoding.clean``; with ``phase_actions="wrap"`` the phases are wrapped
-        into ``[-1, 1)`` (period 2) instead of clipped."""
-        if self.phase_actions == "clip":
-            return super().clean(action)
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"action must be an array of numbers, got {action!r}") from None
-        out: list[float] = self.clean_batch(a.reshape(1, -1) if a.ndim == 1 else a)[0].tolist()
-        return out
-
-    def clean_batch(self, actions: ArrayLike) -> FloatArray:
-        """As ``Encoding.clean_batch``, phases wrapped with ``phase_actions="wrap"``."""
-        if self.phase_actions == "clip":
-            return super().clean_batch(actions)
-        a = np.array(actions, dtype=np.float64)
-        if a.ndim != 2 or a.shape[1] != self.dim:
-            raise ValueError(
-                f"action must have shape ({self.dim},), got {np.shape(actions)} "
-                f"({self.name} encoding, {self.n_legs} legs)"
-            )
-        if not np.isfinite(a).all():
-            raise ValueError("actions have non-finite entries")
-        k = self.n_legs - 1
-        np.clip(a[:, :k], -PHASE_WRAP_BOUND, PHASE_WRAP_BOUND, out=a[:, :k])
-        a[:, :k] = np.mod(a[:, :k] + 1.0, 2.0) - 1.0
-        np.clip(a[:, k:], -1.0, 1.0, out=a[:, k:])
-        return a
+    def _read_lead(self, lead: FloatArray) -> None:
+        """``phase_actions="wrap"``: the phases wrapped into ``[-1, 1)`` (period 2)."""
+        lead[:] = np.mod(lead + 1.0, 2.0) - 1.0
 
     def _dim(self) -> int:
         return 2 * self.n_legs - 1
@@ -619,18 +586,10 @@ def make_encoding(
         raise ValueError(f"unknown encoding {name!r}; choose one of {', '.join(ENCODINGS)}")
     check_n_legs(n_legs)
     geo = LegGeometry.default(n_legs) if geometry is None else geometry
+    check_action_option("key_actions", key_actions, name)
+    check_action_option("phase_actions", phase_actions, name)
     if name == "raw":
-        if key_actions != "clip":
-            raise ValueError(
-                f"key_actions = {key_actions!r} is for the ordered encoding; the raw one "
-                "has no sort keys (leave it 'clip')"
-            )
         return RawEncoding(n_legs, geo, snap_tol, phase_actions)
-    if phase_actions != "clip":
-        raise ValueError(
-            f"phase_actions = {phase_actions!r} is for the raw encoding; the ordered one "
-            "has no phase actions (leave it 'clip')"
-        )
     return OrderedEncoding(n_legs, geo, key_actions)
 
 
