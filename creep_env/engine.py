@@ -235,21 +235,104 @@ def _sort_events(
             k += 1
 
 
-@_jit
+@_inline
+def _side_weights(delta: FloatArray, r: int) -> tuple[float, float]:
+    """``(w_l, w_r)``: the weights of every left-right pair of ``margins.crossing_pairs``
+    when row r has one lateral offset per side and no foot on the axis (Eq. 23), else
+    ``(nan, nan)``."""
+    n = delta.shape[1]
+    d_l = delta[r, 0]
+    d_r = delta[r, 1]
+    for i in range(n):
+        d = delta[r, i]
+        if d > 0.0 and d_l <= 0.0:
+            d_l = d
+        if d < 0.0 and d_r >= 0.0:
+            d_r = d
+    if not (d_l > 0.0 and d_r < 0.0):
+        return np.nan, np.nan
+    for i in range(n):
+        if delta[r, i] != d_l and delta[r, i] != d_r:
+            return np.nan, np.nan
+    return -d_r / (d_l - d_r), d_l / (d_l - d_r)
+
+
+@_inline
+def _section_sides(
+    beta: FloatArray, gamma: FloatArray, delta: FloatArray, phi: FloatArray, r: int,
+    mid: float, w_l: float, w_r: float,
+) -> tuple[float, float]:  # fmt: skip
+    """Cross-section ``(a, b)`` of row r's pattern at ``mid`` with one lateral offset per
+    side (pair weights ``w_l``, ``w_r``): a pair's crossing ``w_l x_l + w_r x_r`` is
+    monotone in both x's and so is each rounded operation of it, so the extreme
+    crossings are, bit for bit, those of each side's extreme feet down (no loop over
+    the pairs). ``(inf, -inf)`` if a side has no foot down."""
+    lo_l = np.inf
+    lo_r = np.inf
+    hi_l = -np.inf
+    hi_r = -np.inf
+    for i in range(gamma.shape[1]):
+        u = _frac(mid - phi[r, i])
+        if u <= beta[r, i]:
+            x = gamma[r, i] - u
+            if delta[r, i] > 0.0:
+                lo_l = min(lo_l, x)
+                hi_l = max(hi_l, x)
+            else:
+                lo_r = min(lo_r, x)
+                hi_r = max(hi_r, x)
+    if hi_l == -np.inf or hi_r == -np.inf:
+        return np.inf, -np.inf
+    return w_l * lo_l + w_r * lo_r, w_l * hi_l + w_r * hi_r
+
+
+@_inline
+def _section_pairs(
+    beta: FloatArray, gamma: FloatArray, delta: FloatArray, phi: FloatArray, r: int,
+    mid: float,
+) -> tuple[float, float]:  # fmt: skip
+    """Cross-section ``(a, b)`` of row r's pattern at ``mid`` over every left-right pair
+    (``margins.crossing_pairs``'s weights and sums) and the feet on the axis; ``(inf,
+    -inf)`` if no pair of feet down straddles the axis."""
+    n = gamma.shape[1]
+    a = np.inf
+    b = -np.inf
+    crossed = False
+    for i in range(n):
+        u = _frac(mid - phi[r, i])
+        if not u <= beta[r, i]:
+            continue
+        x_i = gamma[r, i] - u
+        di = delta[r, i]
+        if di == 0.0:
+            a = min(a, x_i)
+            b = max(b, x_i)
+        for j in range(n):
+            dj = delta[r, j]
+            if di > 0.0 and dj < 0.0:
+                u_j = _frac(mid - phi[r, j])
+                if u_j <= beta[r, j]:
+                    c = (-dj / (di - dj)) * x_i + (di / (di - dj)) * (gamma[r, j] - u_j)
+                    a = min(a, c)
+                    b = max(b, c)
+                    crossed = True
+    if not crossed:
+        return np.inf, -np.inf
+    return a, b
+
+
+@_inline
 def _phases_row(
     beta: FloatArray, gamma: FloatArray, delta: FloatArray, phi: FloatArray, r: int,
-    tol: float, times: FloatArray, legs: IntArray, x: FloatArray, down: BoolArray,
-    w_l: float, w_r: float,
+    tol: float, times: FloatArray, legs: IntArray, w_l: float, w_r: float,
 ) -> float:  # fmt: skip
     """Minimum longitudinal margin over the cycle of row r by the phase route (see the
-    module): the events sorted, each phase longer than ``tol`` read at its midpoint
-    (feet ``x``, ``down``), its minimum ``support_margin - g / 2`` (``w_l``, ``w_r``: row
-    r's ``side_weights``). The one kernel
-    behind every path; leaves the sorted events in ``times`` / ``legs`` (for
-    ``_flags``)."""
+    module): the events sorted, each phase longer than ``tol`` read at its midpoint,
+    its minimum ``min(b, -a) - g / 2``; ``w_l``, ``w_r`` from ``_side_weights`` (nan:
+    every pair). The one kernel behind every path; leaves the sorted events in
+    ``times`` / ``legs`` (for ``_flags``)."""
     _sort_events(beta, phi, r, times, legs)
-    n = gamma.shape[1]
-    m = 2 * n
+    m = 2 * gamma.shape[1]
     best = np.inf
     for k in range(m):
         t0 = times[k]
@@ -258,104 +341,40 @@ def _phases_row(
         if g <= tol:
             continue
         mid = t0 + 0.5 * g
-        for i in range(n):
-            u = _frac(mid - phi[r, i])
-            down[i] = u <= beta[r, i]
-            x[i] = gamma[r, i] - u
-        m_phase = _support(x, delta, r, down, w_l, w_r)
-        if m_phase == -np.inf:  # no foot down on one side: not straddling
+        if w_l == w_l:  # one offset per side
+            a, b = _section_sides(beta, gamma, delta, phi, r, mid, w_l, w_r)
+        else:
+            a, b = _section_pairs(beta, gamma, delta, phi, r, mid)
+        if b == -np.inf:  # no foot down on one side: not straddling
             return -np.inf
-        best = min(best, m_phase - 0.5 * g)
+        best = min(best, min(b, -a) - 0.5 * g)
     return best
-
-
-@_inline
-def side_weights(delta: FloatArray, r: int) -> tuple[float, float]:
-    """``(w_l, w_r)``, the weights of every left-right pair's crossing ``w_l x_l + w_r
-    x_r`` (``margins.crossing_pairs``), when the feet of row r have one lateral offset
-    per side and none is on the axis (Eq. 23, every ``LegGeometry``); else nan."""
-    d_l = 0.0
-    d_r = 0.0
-    for i in range(delta.shape[1]):
-        d = delta[r, i]
-        if d > 0.0 and d_l == 0.0:
-            d_l = d
-        elif d < 0.0 and d_r == 0.0:
-            d_r = d
-    for i in range(delta.shape[1]):
-        d = delta[r, i]
-        if (d != d_l and d != d_r) or d_l == 0.0 or d_r == 0.0:
-            return np.nan, np.nan
-    return -d_r / (d_l - d_r), d_l / (d_l - d_r)
-
-
-@_inline
-def _support(
-    x: FloatArray, delta: FloatArray, r: int, down: BoolArray, w_l: float, w_r: float
-) -> float:
-    """``support_margin`` with row r of ``(B, n)`` lateral positions and their
-    ``side_weights`` (nan: every pair). Rows, not views: a view passed on costs two
-    atomic reference counts per call, three times the work here."""
-    n = x.shape[0]
-    if w_l == w_l:  # one offset per side: each side's extreme feet down, bit for bit
-        lo_l = np.inf
-        lo_r = np.inf
-        hi_l = -np.inf
-        hi_r = -np.inf
-        for i in range(n):
-            if down[i]:
-                if delta[r, i] > 0.0:
-                    lo_l = min(lo_l, x[i])
-                    hi_l = max(hi_l, x[i])
-                else:
-                    lo_r = min(lo_r, x[i])
-                    hi_r = max(hi_r, x[i])
-        if hi_l == -np.inf or hi_r == -np.inf:
-            return -np.inf
-        return min(w_l * hi_l + w_r * hi_r, -(w_l * lo_l + w_r * lo_r))
-    return _support_pairs(x, delta, r, down)
-
-
-@_jit
-def _support_pairs(x: FloatArray, delta: FloatArray, r: int, down: BoolArray) -> float:
-    """``_support`` over every left-right pair and the feet on the axis."""
-    n = x.shape[0]
-    a = np.inf
-    b = -np.inf
-    for i in range(n):
-        di = delta[r, i]
-        if di > 0.0 and down[i]:
-            for j in range(n):
-                dj = delta[r, j]
-                if dj < 0.0 and down[j]:
-                    c = (-dj / (di - dj)) * x[i] + (di / (di - dj)) * x[j]
-                    a = min(a, c)
-                    b = max(b, c)
-    if b == -np.inf:
-        return -np.inf
-    for i in range(n):
-        if delta[r, i] == 0.0 and down[i]:
-            a = min(a, x[i])
-            b = max(b, x[i])
-    return min(b, -a)
 
 
 @_jit
 def support_margin(x: FloatArray, delta: FloatArray, down: BoolArray) -> float:
     """Longitudinal margin (Def. 10) of the feet ``(x[i], delta[i])`` with ``down[i]``
     around the COG at 0: ``min(b, -a)`` of the support pattern's cross-section ``[a, b]``
-    on the x axis (the crossings of every left-right pair and the feet on the axis), as
-    ``margins.longitudinal_margin``; ``-inf`` when the feet do not straddle the axis.
-    The phase route's support margin, and the walking env's (``envs/walk_kernel.py``).
+    on the x axis, as ``margins.longitudinal_margin``; ``-inf`` when the feet do not
+    straddle the axis (the walking env's margin, ``envs/walk_kernel.py``).
 
-    With one lateral offset per side (``side_weights``) a pair's crossing is monotone in
-    both x's, and so is each rounded operation of its formula, so the extreme crossings
-    are those of the extreme feet of the two sides, bit for bit (as
-    ``margins.longitudinal_margins``): two crossings instead of a loop over the pairs.
+    The phase route's own cross-section (``_section_sides`` / ``_section_pairs``) on one
+    row read at time 0 with every foot placed at 0 (``phi = 0``, so ``x = gamma - 0``
+    exactly) and ``beta = 1`` for a foot down, ``-1`` for one in the air.
     """
-    row = delta.reshape((1, delta.shape[0]))
-    w_l, w_r = side_weights(row, 0)
-    return _support(x, row, 0, down, w_l, w_r)
+    n = x.shape[0]
+    beta = np.empty((1, n))
+    for i in range(n):
+        beta[0, i] = 1.0 if down[i] else -1.0
+    gamma = x.reshape((1, n))
+    d = delta.reshape((1, n))
+    phi = np.zeros((1, n))
+    w_l, w_r = _side_weights(d, 0)
+    if w_l == w_l:
+        a, b = _section_sides(beta, gamma, d, phi, 0, 0.0, w_l, w_r)
+    else:
+        a, b = _section_pairs(beta, gamma, d, phi, 0, 0.0)
+    return -np.inf if b == -np.inf else min(b, -a)
 
 
 @_jit
@@ -371,11 +390,9 @@ def _rows(
     n = gamma.shape[1]
     times = np.empty(2 * n)
     legs = np.empty(2 * n, dtype=np.int64)
-    x = np.empty(n)
-    down = np.empty(n, dtype=np.bool_)
     for r in rows:
-        w_l, w_r = side_weights(delta, r)
-        out[r] = _phases_row(beta, gamma, delta, phi, r, tol, times, legs, x, down, w_l, w_r)
+        w_l, w_r = _side_weights(delta, r)
+        out[r] = _phases_row(beta, gamma, delta, phi, r, tol, times, legs, w_l, w_r)
 
 
 @_jit
@@ -415,22 +432,14 @@ def _flags(
 
 # ----------------------------------------------------------- ordered decoder
 @_inline
-def _clip_action(actions: Any, r: int, a: FloatArray, key_bound: float) -> bool:
-    """``OrderedEncoding.clean`` of row r of ``(B, d)`` actions into ``a``: each entry as
-    float64, the n - 1 sort keys clipped to ``+-key_bound`` and divided by it (1 for
-    ``key_actions="clip"``: the same bits as without), the rest clipped to ``[-1, 1]``;
-    False if an entry is not finite (the caller raises)."""
-    keys = (actions.shape[1] - 1) // 3
+def _clip_action(actions: Any, r: int, a: FloatArray) -> bool:
+    """``Encoding.clean`` of row r of ``(B, d)`` actions into ``a``: each entry as
+    float64, clipped to ``[-1, 1]``; False if one is not finite (the caller raises)."""
     for i in range(actions.shape[1]):
         v = np.float64(actions[r, i])
         if not np.isfinite(v):
             return False
-        if i < keys:
-            a[i] = (
-                -key_bound if v < -key_bound else (key_bound if v > key_bound else v)
-            ) / key_bound
-        else:
-            a[i] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
+        a[i] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
     return True
 
 
@@ -488,8 +497,8 @@ def _decode_ordered(
 
 @_jit
 def _ordered_rows(
-    actions: Any, beta: FloatArray, geo: FloatArray, key_bound: float, tol: float,
-    gait: FloatArray, out: FloatArray, seq: Any,
+    actions: Any, beta: FloatArray, geo: FloatArray, tol: float, gait: FloatArray,
+    out: FloatArray, seq: Any,
 ) -> bool:  # fmt: skip
     """Rows of ``ordered_rows`` (gait: ``(4, B, n)``); False at a non-finite action."""
     n = geo.shape[1]
@@ -498,14 +507,12 @@ def _ordered_rows(
     order = np.empty(n - 1, dtype=np.int64)
     times = np.empty(2 * n)
     legs = np.empty(2 * n, dtype=np.int64)
-    x = np.empty(n)
-    down = np.empty(n, dtype=np.bool_)
-    w_l, w_r = side_weights(geo, 2)  # geo[2] is delta
+    w_l, w_r = _side_weights(geo[2:3], 0)  # geo[2] is delta
     for r in range(actions.shape[0]):
-        if not _clip_action(actions, r, a, key_bound):
+        if not _clip_action(actions, r, a):
             return False
         _decode_ordered(a, beta[r], geo, r, bt, gt, dt, pt, order)
-        out[r] = _phases_row(bt, gt, dt, pt, r, tol, times, legs, x, down, w_l, w_r)
+        out[r] = _phases_row(bt, gt, dt, pt, r, tol, times, legs, w_l, w_r)
         seq[r, 0] = 1
         for k in range(n - 1):
             seq[r, k + 1] = order[k] + 1
@@ -519,21 +526,18 @@ def _gait_one(g: FloatArray, tol: float) -> tuple[float, int, bool]:
     bt, gt, dt, pt = g[0:1], g[1:2], g[2:3], g[3:4]
     times = np.empty(2 * n)
     legs = np.empty(2 * n, dtype=np.int64)
-    x = np.empty(n)
-    down = np.empty(n, dtype=np.bool_)
-    w_l, w_r = side_weights(dt, 0)
-    m = _phases_row(bt, gt, dt, pt, 0, tol, times, legs, x, down, w_l, w_r)
+    w_l, w_r = _side_weights(dt, 0)
+    m = _phases_row(bt, gt, dt, pt, 0, tol, times, legs, w_l, w_r)
     up, singular = _flags(bt, pt, 0, tol, times, legs)
     return m, up, singular
 
 
 @_jit
 def _ordered_one(
-    action: Any, beta: float, geo: FloatArray, key_bound: float, tol: float, gait: FloatArray,
-    order: IntArray,
-) -> tuple[float, int, bool]:  # fmt: skip
+    action: Any, beta: float, geo: FloatArray, tol: float, gait: FloatArray, order: IntArray
+) -> tuple[float, int, bool]:
     a = np.empty(3 * geo.shape[1] - 1)
-    if not _clip_action(action.reshape((1, action.shape[0])), 0, a, key_bound):
+    if not _clip_action(action.reshape((1, action.shape[0])), 0, a):
         return np.nan, 0, False
     _decode_ordered(a, beta, geo, 0, gait[0:1], gait[1:2], gait[2:3], gait[3:4], order)
     return _gait_one(gait, tol)
@@ -591,24 +595,22 @@ def gait_summary(g: FloatArray, tol: float = EVENT_TOL) -> tuple[float, int, boo
 
 def ordered_gait(
     action: Any, beta: float, geo: FloatArray, gait: FloatArray, order: IntArray,
-    key_bound: float = 1.0, tol: float = EVENT_TOL,
+    tol: float = EVENT_TOL,
 ) -> tuple[float, int, bool]:  # fmt: skip
     """One action (1-D C-contiguous float array) of the ordered encoding, clipped and
     decoded by ``OrderedEncoding.decode_order``'s operations into ``gait`` (``(4, n)``:
     beta, gamma, delta, phi) and ``order`` (leg indices of legs 2..n in touchdown
     order), and evaluated by the one kernel: ``gait_summary``'s ``(margin, max feet up,
     singular)``; the margin is nan if an entry is not finite. ``geo``: ``(3, n)``
-    workspace rear ends, lengths and lateral positions; ``key_bound``: the sort keys'
-    bound (``KEY_FREE_BOUND`` for ``key_actions="free"``, else 1)."""
-    kb = float(key_bound)
-    m, up, singular = _ordered_one(action, float(beta), geo, kb, float(tol), gait, order)
+    workspace rear ends, lengths and lateral positions. The sort keys are clipped to
+    ``[-1, 1]`` (``key_actions="clip"``; for "free" keys pass ``clean_batch``'s rows)."""
+    m, up, singular = _ordered_one(action, float(beta), geo, float(tol), gait, order)
     return float(m), int(up), bool(singular)
 
 
 def ordered_rows(
-    actions: Any, beta: FloatArray, geo: FloatArray, key_bound: float = 1.0,
-    tol: float = EVENT_TOL,
-) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:  # fmt: skip
+    actions: Any, beta: FloatArray, geo: FloatArray, tol: float = EVENT_TOL
+) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
     """``ordered_gait`` of each row of ``(B, 3n - 1)`` actions at duty factors ``beta``
     (``(B,)``): ``(margins, gait, sequence_legs)`` with ``gait`` ``(4, B, n)`` (beta,
     gamma, delta, phi) and ``sequence_legs`` the leg numbers in touchdown order.
@@ -620,7 +622,7 @@ def ordered_rows(
     out = np.empty(size)
     gait = np.empty((4, size, n))
     seq = np.empty((size, n), dtype=np.intp)
-    if not _ordered_rows(actions, beta, geo, float(key_bound), float(tol), gait, out, seq):
+    if not _ordered_rows(actions, beta, geo, float(tol), gait, out, seq):
         raise ValueError("actions have non-finite entries")
     return out, gait, seq
 

@@ -272,9 +272,8 @@ def test_static_info_keyword() -> None:
 
 @pytest.mark.parametrize("n_legs", [4, 6])
 def test_compiled_decoder_with_free_keys(n_legs: int) -> None:
-    """``key_actions="free"``: the compiled decoder scales the keys as ``clean`` does."""
-    from creep_env.envs.encodings import KEY_FREE_BOUND
-
+    """``key_actions="free"``: the compiled decoder on ``clean_batch``'s rows (the vector
+    env) and the single env's general path give the decoder's gaits and margins."""
     enc = make_encoding("ordered", n_legs, key_actions="free")
     assert isinstance(enc, OrderedEncoding)
     geo = _geo(enc)
@@ -282,7 +281,7 @@ def test_compiled_decoder_with_free_keys(n_legs: int) -> None:
     acts = rng.normal(0.0, 400.0, (300, enc.dim)).astype(np.float32)
     acts[:, n_legs - 1 :] = np.clip(acts[:, n_legs - 1 :] / 400.0, -1.2, 1.2)
     betas = _betas(rng, n_legs, len(acts))
-    margin, gait, seq = engine.ordered_rows(acts, betas, geo, KEY_FREE_BOUND)
+    margin, gait, seq = engine.ordered_rows(enc.clean_batch(acts), betas, geo)
     _, g, _, p = enc.decode_batch(acts, betas)
     assert np.array_equal(gait[1], g) and np.array_equal(gait[3], p)
     assert np.array_equal(seq, sequence_legs_batch(p))

@@ -12,7 +12,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from creep_env.engine import gait_summary, ordered_gait
-from creep_env.envs.encodings import KEY_FREE_BOUND, Encoding, make_encoding
+from creep_env.envs.encodings import Encoding, make_encoding
 from creep_env.gait import EVENT_TOL, GaitFormula, gait_name, sequence_string
 from creep_env.geometry import regular_min_clearance
 from creep_env.margins import min_static_margin
@@ -118,11 +118,11 @@ class GaitTask:
         enc = self.encoding
         self.decoder_rows = np.array([enc.placement_lo, enc.placement_span, enc.delta])
         """Workspace rear ends, lengths and lateral positions (the compiled decoder's)."""
-        self.key_bound = KEY_FREE_BOUND if getattr(enc, "key_actions", "clip") == "free" else 1.0
-        """The sort keys' bound (``key_actions="free"``), for the compiled decoder."""
+        self.clipped_keys = spec.encoding == "ordered" and spec.key_actions == "clip"
+        """The compiled decoder reads the actions themselves (free keys: ``clean_batch``'s)."""
         self._gait_buf = np.zeros((4, self.n_legs))
         self._order_buf = np.zeros(self.n_legs - 1, dtype=np.int64)
-        self._compiled_ordered = spec.encoding == "ordered" and not self.want_static
+        self._compiled_ordered = self.clipped_keys and not self.want_static
         """The step runs ``creep_env.engine.ordered_gait`` (decoder and kernel compiled)."""
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
         # per-task caches of the pure functions of (sequence, beta) below
@@ -283,9 +283,7 @@ class GaitTask:
             and action.flags.c_contiguous
         ):
             gait, order = self._gait_buf, self._order_buf
-            m_long, up, singular = ordered_gait(
-                action, beta, self.decoder_rows, gait, order, self.key_bound
-            )
+            m_long, up, singular = ordered_gait(action, beta, self.decoder_rows, gait, order)
             if m_long == m_long:  # nan: a non-finite entry, for clean to report
                 seq = _order_sequence(tuple(order.tolist()))
                 gamma, phi = gait[1].tolist(), gait[3].tolist()

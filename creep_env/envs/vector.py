@@ -137,7 +137,6 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         """The common duty factor of the current episodes when all share one (fast path)."""
         self._ordered = isinstance(self.encoding, OrderedEncoding)
         self._geo = self.task.decoder_rows
-        self._key_bound = self.task.key_bound
         self._fixed_optimum: tuple[float, float] | None = None
 
     def _contexts(self, options: dict[str, Any] | None) -> FloatArray:
@@ -229,7 +228,9 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         continued = task.reward_kind == "longitudinal_continued"
         if self._ordered:
             acts = self._actions(actions)
-            m_long, (b, g, d, p), seq_legs = ordered_rows(acts, beta, self._geo, self._key_bound)
+            if not self.task.clipped_keys:  # free keys: scaled by clean_batch
+                acts = self.encoding.clean_batch(acts)
+            m_long, (b, g, d, p), seq_legs = ordered_rows(acts, beta, self._geo)
         else:
             b, g, d, p = self.encoding.decode_batch(actions, beta)
             m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)

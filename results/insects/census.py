@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from agents.evaluate import oracle_best
 from creep_env.engine import ordered_rows
-from creep_env.envs.encodings import KEY_FREE_BOUND, OrderedEncoding, make_encoding
+from creep_env.envs.encodings import OrderedEncoding, make_encoding
 from creep_env.geometry import LegGeometry
 
 BETAS = (0.85, 0.90, 0.95)
@@ -43,8 +43,7 @@ def _stats(
     for lo in range(0, len(acts), 65_536):
         chunk = acts[lo : lo + 65_536]
         geo = np.array([enc.placement_lo, enc.placement_span, enc.delta])
-        bound = KEY_FREE_BOUND if enc.key_actions == "free" else 1.0
-        m, _, seq = ordered_rows(chunk, np.full(len(chunk), beta), geo, bound)
+        m, _, seq = ordered_rows(enc.clean_batch(chunk), np.full(len(chunk), beta), geo)
         names = ["".join(map(str, s)) for s in seq]
         is_best = np.array([s in best for s in names])
         wave += sum(s == "164253" for s in names)
