@@ -16,8 +16,9 @@ The vector environment and the baselines use this module.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from creep_env.arrays import BoolArray, FloatArray
 from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
 
 __all__ = [
@@ -27,8 +28,6 @@ __all__ = [
     "gait_arrays",
 ]
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 _STATIC_CHUNK = 256
 

@@ -51,6 +51,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from creep_env.arrays import BoolArray, FloatArray, IntArray
 from creep_env.gait import EVENT_TOL
 
 __all__ = [
@@ -64,9 +65,6 @@ __all__ = [
     "support_margin",
 ]
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 _F = TypeVar("_F", bound=Callable[..., Any])
 

@@ -34,9 +34,9 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import NDArray
 from scipy.optimize import linprog
 
+from creep_env.arrays import FloatArray
 from creep_env.enumeration import creeping_sequences, parse_sequence
 from creep_env.gait import GaitError, GaitFormula, check_leg_count, gait_name, sequence_string
 from creep_env.geometry import LegGeometry
@@ -52,7 +52,6 @@ __all__ = [
     "result_to_dict",
 ]
 
-FloatArray = NDArray[np.float64]
 Status = Literal["optimal", "infeasible", "unbounded"]
 
 LP_TOL = 1e-10

@@ -326,15 +326,8 @@ def _beta_checks(spec: TaskSpec, out: dict[str, Any]) -> float:
 
 def _reward_checks(spec: TaskSpec, out: dict[str, Any]) -> None:
     """``reward``, ``margin_floor`` and ``stride_length`` (into ``out``)."""
-    if spec.reward not in REWARD_KINDS:
-        raise SettingError(
-            "reward", f"reward = {spec.reward!r}; choose one of {', '.join(REWARD_KINDS)}"
-        )
-    out["margin_floor"] = _number("margin_floor", spec.margin_floor)
-    if out["margin_floor"] > 0.0:
-        raise SettingError(
-            "margin_floor", f"margin_floor = {out['margin_floor']} must be <= 0 (strides)"
-        )
+    check_choice("reward", spec.reward, REWARD_KINDS)
+    out["margin_floor"] = _floor(spec.margin_floor, "strides")
     if spec.stride_length is not None:
         out["stride_length"] = _number("stride_length", spec.stride_length)
         if not out["stride_length"] > 0.0:
@@ -356,12 +349,26 @@ _ACTION_OPTIONS = {
 }
 
 
+def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
+    """``value`` if it is one of ``choices``, else a ``SettingError`` listing them."""
+    if value not in choices:
+        raise SettingError(name, f"{name} = {value!r}; choose one of {', '.join(choices)}")
+    return str(value)
+
+
+def _floor(value: Any, unit: str) -> float:
+    """A ``margin_floor``: a number <= 0 (in ``unit``)."""
+    floor = _number("margin_floor", value)
+    if floor > 0.0:
+        raise SettingError("margin_floor", f"margin_floor = {floor} must be <= 0 ({unit})")
+    return floor
+
+
 def check_action_option(name: str, value: str, encoding: str) -> str:
     """``phase_actions`` or ``key_actions``: one of its values, and other than "clip"
     only for the encoding it belongs to (the encodings check with it too)."""
     choices, owner, other, what = _ACTION_OPTIONS[name]
-    if value not in choices:
-        raise SettingError(name, f"{name} = {value!r}; choose one of {', '.join(choices)}")
+    check_choice(name, value, choices)
     if value != "clip" and encoding != owner:
         raise SettingError(
             name,
@@ -487,14 +494,7 @@ def _walk_checks(spec: WalkSpec) -> dict[str, Any]:
     out["window"] = _number("window", spec.window)
     if not out["window"] > 0.0:
         raise SettingError("window", f"window = {out['window']} must be > 0")
-    if spec.start not in WALK_STARTS:
-        raise SettingError(
-            "start", f"start = {spec.start!r}; choose one of {', '.join(WALK_STARTS)}"
-        )
-    out["margin_floor"] = _number("margin_floor", spec.margin_floor)
-    if out["margin_floor"] > 0.0:
-        raise SettingError(
-            "margin_floor", f"margin_floor = {out['margin_floor']} must be <= 0 (length units)"
-        )
+    check_choice("start", spec.start, WALK_STARTS)
+    out["margin_floor"] = _floor(spec.margin_floor, "length units")
     out["full_info"] = _flag("full_info", spec.full_info)
     return out

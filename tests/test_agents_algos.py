@@ -53,11 +53,10 @@ def gaits(run: Path) -> list[dict]:  # type: ignore[type-arg]
 @pytest.mark.train
 @pytest.mark.parametrize(
     "algo",
-    # td3 in the default selection (off-policy: replay buffer, resume); a2c and sac,
-    # 13-17 s each, run with the slow tests (make test)
+    # a2c, td3 and sac (7-17 s each) run with the slow tests (make test)
     [
         pytest.param("a2c", marks=pytest.mark.slow),
-        "td3",
+        pytest.param("td3", marks=pytest.mark.slow),
         pytest.param("sac", marks=pytest.mark.slow),
     ],
 )

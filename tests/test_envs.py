@@ -106,6 +106,7 @@ def test_check_env_with_render_modes() -> None:
         check_env(gym.make(ENV_ID, render_mode=mode).unwrapped)
 
 
+@pytest.mark.slow  # ~3 s; test_physics_env checks the MuJoCo env by default
 def test_mujoco_id_check_env() -> None:
     if not _mujoco_ready():
         pytest.skip("mujoco or creep_env.physics.env not importable")

@@ -50,7 +50,7 @@ def _gait_of(n: int) -> dict[str, list[float]]:
     }
 
 
-@pytest.mark.parametrize("n", [10, 1000, 10**6])
+@pytest.mark.parametrize("n", [10, 1000, pytest.param(10**6, marks=pytest.mark.slow)])
 def test_margin_refuses_too_many_legs_at_once(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], n: int
 ) -> None:

@@ -34,7 +34,10 @@ def _ready(env_id: str) -> bool:
     return env_id != MUJOCO_ENV_ID or importlib.util.find_spec("mujoco") is not None
 
 
-@pytest.mark.parametrize("env_id", SCORED_IDS)
+@pytest.mark.parametrize(
+    "env_id",
+    [pytest.param(i, marks=pytest.mark.slow) if i == MUJOCO_ENV_ID else i for i in SCORED_IDS],
+)
 def test_cleanrl_example_runs_unchanged_on_every_id(env_id: str) -> None:
     if not _ready(env_id):
         pytest.skip("mujoco not installed")
@@ -94,6 +97,7 @@ def test_rl_zoo3_train_entry_point(
     assert dict(saved)["gamma"] == (0.99 if env_id == WALK_ENV_ID else 0.0)
 
 
+@pytest.mark.slow  # ~6 s
 def test_record_video_with_the_video_extra(tmp_path: Path) -> None:
     pytest.importorskip("moviepy")
     env = gym.make("creep_env:creep_env/CreepingGait-v0", render_mode="rgb_array")

@@ -14,6 +14,7 @@ import pytest
 
 from creep_env.envs import (
     CONTEXT_ENV_ID,
+    ENV_ID,
     ENV_IDS,
     MUJOCO_ENV_ID,
     SCORED_IDS,
@@ -42,7 +43,9 @@ def _ready(env_id: str) -> bool:
     return env_id != MUJOCO_ENV_ID or importlib.util.find_spec("mujoco") is not None
 
 
-@pytest.mark.parametrize("env_id", SCORED_IDS)
+@pytest.mark.parametrize(  # a fresh interpreter each (~3-4 s): the default id by default
+    "env_id", [i if i == ENV_ID else pytest.param(i, marks=pytest.mark.slow) for i in SCORED_IDS]
+)
 def test_fresh_interpreter_module_prefix_make_and_check_env(env_id: str) -> None:
     if not _ready(env_id):
         pytest.skip("mujoco not installed")

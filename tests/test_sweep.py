@@ -86,6 +86,7 @@ def test_two_runs_in_one_folder_is_an_error(tmp_path: Path) -> None:
         expand(load_sweep(bad))
 
 
+@pytest.mark.slow  # ~14 s (a process pool): with the slow tests (make test)
 @pytest.mark.parametrize(
     "algo", ["random", pytest.param("ppo", marks=[pytest.mark.train, pytest.mark.slow])]
 )

@@ -68,6 +68,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
+from creep_env.arrays import BoolArray, FloatArray, GaitArrays
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.spec import (
@@ -87,10 +88,6 @@ __all__ = [
     "RawEncoding",
     "make_encoding",
 ]
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-GaitArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
 
 
 _BELOW_ONE = math.nextafter(1.0, 0.0)

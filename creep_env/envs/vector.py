@@ -60,6 +60,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
+from creep_env.arrays import FloatArray
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.continuation import continue_margins
 from creep_env.engine import ordered_rows
@@ -71,8 +72,6 @@ from creep_env.margins import min_static_margin
 from creep_env.spec import TaskSpec
 
 __all__ = ["CreepingGaitVectorEnv"]
-
-FloatArray = NDArray[np.float64]
 
 
 class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
