@@ -127,7 +127,7 @@ def test_config_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert "not a run folder" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("algo", ["random", "cma"])
+@pytest.mark.parametrize("algo", ["random", pytest.param("cma", marks=pytest.mark.slow)])
 def test_search_baselines_on_a_tiny_budget(tmp_path: Path, algo: str) -> None:
     cfg = tiny_config(tmp_path)
     run = tmp_path / algo

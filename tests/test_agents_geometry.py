@@ -54,6 +54,7 @@ def test_bounded_mean_needs_the_plain_gaussian() -> None:
         config_from_dict({"ppo": {"bounded_mean": True, "use_sde": True}})
 
 
+@pytest.mark.slow  # ~9 s of training: with the slow tests (make test)
 def test_training_on_the_tight_body_is_judged_against_its_oracle(tmp_path: Path) -> None:
     cfg = tmp_path / "tight.yaml"
     cfg.write_text(

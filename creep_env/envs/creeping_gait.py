@@ -365,15 +365,7 @@ class GaitTask:
         _, optimum, regret_base, per_seq = c
         s = per_seq.get(seq)
         if s is None:
-            form = _table_i_forms().get(seq) if self.n_legs == 4 else None
-            s = per_seq[seq] = (
-                gait_name(seq) if self.n_legs == 4 else seq,
-                # = table_i(seq, beta), without its cache (drawn betas rarely repeat)
-                form[0] * beta + form[1]
-                if form is not None and 0.75 <= beta < 1.0
-                else self.table_i(seq, beta),
-                self.sequence_optimum(seq, beta) if self.full_info else None,
-            )
+            s = per_seq[seq] = self._sequence_info(seq, beta)
         info: dict[str, Any] = {
             "beta": beta,
             "gait": {
@@ -403,6 +395,17 @@ class GaitTask:
         it on its side (Eq. 50-51, ``creep_env.geometry.regular_min_clearance``)."""
         c = regular_min_clearance(np.array([beta]), np.array([gamma]), np.array([phi]))
         return bool(c[0] < -EVENT_TOL)
+
+    def _sequence_info(self, seq: str, beta: float) -> _SeqInfo:
+        """``(gait_name, table_i, sequence_optimum)`` of a footfall sequence at ``beta``."""
+        form = _table_i_forms().get(seq) if self.n_legs == 4 else None
+        return (
+            gait_name(seq) if self.n_legs == 4 else seq,
+            # = table_i(seq, beta), without its cache (drawn betas rarely repeat)
+            form[0] * beta + form[1] if form is not None and 0.75 <= beta < 1.0
+            else self.table_i(seq, beta),
+            self.sequence_optimum(seq, beta) if self.full_info else None,
+        )  # fmt: skip
 
     def evaluate_gait(self, gait: GaitFormula) -> tuple[float, dict[str, Any]]:
         """Reward and info of a regular ``GaitFormula`` (as the encoding decodes it)."""
