@@ -77,6 +77,7 @@ def test_train_evaluate_compare_through_the_cli(
 
 
 @pytest.mark.train
+@pytest.mark.slow  # ~5 s of training twice: with the slow tests (make test)
 def test_same_seed_same_gait_and_resume_continues_exactly(tmp_path: Path) -> None:
     cfg = tiny_config(tmp_path)
     a, b = tmp_path / "a", tmp_path / "b"

@@ -154,7 +154,14 @@ def test_resolved_config_round_trips(tmp_path: Path) -> None:
     assert config_to_dict(again) == config_to_dict(cfg)
 
 
-@pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.yaml")), ids=lambda p: p.name)
+@pytest.mark.parametrize(
+    "path",
+    [  # sweep_experiment.yaml checks many LPs (~4 s): with the slow tests
+        pytest.param(p, marks=pytest.mark.slow) if p.name == "sweep_experiment.yaml" else p
+        for p in sorted((REPO / "configs").glob("*.yaml"))
+    ],
+    ids=lambda p: p.name,
+)
 def test_every_shipped_config_loads(path: Path) -> None:
     if path.name.startswith("sweep"):
         from agents.sweep import expand, load_sweep
