@@ -17,8 +17,9 @@ import creep_env.envs
 from creep_env.envs.encodings import make_encoding
 from creep_env.geometry import LegGeometry
 from creep_env.margins import min_static_margin
-from creep_env.physics.env import CreepingGaitMujocoEnv
+from creep_env.physics.env import PHYSICAL_REWARDS, CreepingGaitMujocoEnv
 from creep_env.physics.walk import walk
+from creep_env.spec import REWARD_KINDS
 
 pytestmark = pytest.mark.physics
 
@@ -145,6 +146,14 @@ def test_bad_arguments_raise() -> None:
         CreepingGaitMujocoEnv(cycles=0)
     with pytest.raises(ValueError, match="render_mode"):
         CreepingGaitMujocoEnv(render_mode="human")
+
+
+def test_continued_reward_refused() -> None:
+    # the continued margin (creep_env.continuation) is defined from the gait formula,
+    # not measured: the MuJoCo env must refuse it rather than score it as longitudinal
+    with pytest.raises(ValueError, match=r"longitudinal_continued.*not measured"):
+        CreepingGaitMujocoEnv(reward="longitudinal_continued")
+    assert set(PHYSICAL_REWARDS) < set(REWARD_KINDS)
 
 
 @pytest.mark.slow

@@ -23,6 +23,8 @@ DEFAULT_CYCLES = 1.0
 DEFAULT_STRIDE_M = 0.4
 SPEC_EXCLUDED = ("stride_length", "full_info", "static_info")
 """Settings of ``creep_env.spec.TaskSpec`` this environment does not take."""
+PHYSICAL_REWARDS = ("longitudinal", "static")
+"""Values of ``reward=`` a MuJoCo walk measures (not ``"longitudinal_continued"``)."""
 ARGUMENTS_TABLE = arguments_table(
     exclude=SPEC_EXCLUDED,
     extra=[
@@ -116,7 +118,8 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
     {ARGUMENTS_TABLE}
 
     The settings are those of CreepingGait-v0 (``creep_env.spec.TaskSpec``) without
-    ``stride_length``, ``full_info`` and ``static_info``.
+    ``stride_length``, ``full_info`` and ``static_info``; ``reward`` is
+    ``"longitudinal"`` or ``"static"`` (the continued margin is not a measurement).
 
     ## Version History
 
@@ -137,6 +140,13 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         **settings: Any,
     ) -> None:
         spec = TaskSpec.from_kwargs(settings, exclude=SPEC_EXCLUDED, who="CreepingGaitMujoco-v0")
+        if spec.reward not in PHYSICAL_REWARDS:
+            # the continued margin is a number for gaits that have no support: nothing a
+            # walk in MuJoCo measures
+            raise ValueError(
+                f"CreepingGaitMujoco-v0: reward = {spec.reward!r} is not measured in physics;"
+                f" choose one of {', '.join(map(repr, PHYSICAL_REWARDS))}"
+            )
         self.task = GaitTask(spec.replace(full_info=False, static_info=False))
         for name, value in (("cycles", cycles), ("period_s", period_s), ("stride_m", stride_m)):
             if isinstance(value, bool) or not isinstance(value, int | float):
