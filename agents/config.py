@@ -136,6 +136,11 @@ class PPOConfig:
     max_grad_norm: float = _f(0.5, "Gradient norm clip.", gt=0.0)
     normalize_advantage: bool = _f(True, "Normalise advantages per minibatch.")
     log_std_init: float = _f(0.0, "Initial log standard deviation of the Gaussian policy.")
+    log_std_final: float | None = _f(
+        None,
+        "Exploration schedule: the log std is not learned but moved linearly from "
+        "log_std_init to this value over total_steps (null: learned, SB3's default).",
+    )
     net_arch: list[int] = _f([64, 64], "Hidden layer sizes of the policy and value nets.", ge=1)  # noqa: RUF009  (a field() with docs)
     activation: Literal["tanh", "relu"] = _f("tanh", "Hidden activation.")
     ortho_init: bool = _f(True, "Orthogonal initialisation (SB3 default).")
@@ -566,6 +571,11 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(
             f"{_where('ppo.bounded_mean', source)}: is for the plain Gaussian policy, not "
             "with ppo.use_sde: true"
+        )
+    if cfg.ppo.log_std_final is not None and cfg.ppo.use_sde:
+        raise ConfigError(
+            f"{_where('ppo.log_std_final', source)}: the schedule is for the plain Gaussian "
+            "policy; set ppo.use_sde: false or ppo.log_std_final: null"
         )
     if not _NAME_RE.match(cfg.name):
         raise ConfigError(

@@ -262,6 +262,27 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     )
 
 
+def scheduled_log_std(cfg: ExperimentConfig, env_steps: int) -> float | None:
+    """The log std that ``ppo.log_std_final`` prescribes after ``env_steps`` steps (linear
+    from ``ppo.log_std_init`` at 0 to ``ppo.log_std_final`` at ``total_steps``), or None
+    when the log std is learned."""
+    p = cfg.ppo
+    if p.log_std_final is None or cfg.algo not in ("ppo", "a2c"):
+        return None
+    frac = min(1.0, env_steps / cfg.total_steps)
+    return p.log_std_init + (p.log_std_final - p.log_std_init) * frac
+
+
+def _set_log_std(model: Any, cfg: ExperimentConfig) -> None:
+    """Under an exploration schedule, freeze the policy's log std (no gradient, so Adam
+    leaves it alone) at its scheduled value for the current step count."""
+    value = scheduled_log_std(cfg, int(model.num_timesteps))
+    if value is not None:
+        log_std = model.policy.log_std
+        log_std.requires_grad_(False)
+        log_std.data.fill_(value)
+
+
 # ------------------------------------------------------------------ checkpoints
 _CKPT_RE = re.compile(r"^step_(\d{1,15})\.(zip|rng\.pt|buffer\.pkl|json)$")
 _CKPT_PARTS = (".zip", ".rng.pt")
@@ -428,6 +449,7 @@ def _make_callback(
 
         def _on_rollout_start(self) -> None:
             # parameters are those after the last update; the next rollout starts here
+            _set_log_std(self.model, cfg)
             if self.num_timesteps >= self.next_eval:
                 self._log_row()
                 self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * (

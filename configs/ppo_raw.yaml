@@ -1,9 +1,14 @@
 # Fixed-beta PPO, raw encoding (the action is the gait formula: phases of legs 2-4 and
-# the four placements), with the two changes that let PPO climb toward the crawl
-# (results/README.md, "The raw encoding"): the continued margin as the reward (Def. 10
-# wherever it is finite; the held gait less 2 strides per cycle unsupported where it is
-# -inf) and the phases read modulo the cycle instead of clipped to the box edge, where
-# both edges decode to phase 0. Nothing in it comes from the known optimum.
+# the four placements), with the three changes that let PPO reach the crawl
+# (results/README.md, "The raw encoding"); nothing in it comes from the known optimum:
+# - the continued margin as the reward (Def. 10 wherever it is finite; the held gait
+#   less 2 strides per cycle unsupported where it is -inf);
+# - the phases read modulo the cycle instead of clipped to the box edge, where both
+#   edges decode to phase 0;
+# - an exploration schedule: the policy's log std is not learned but annealed linearly
+#   from -2 (std 0.14) to -8 (std 3e-4) over the run. The mean of a Gaussian policy
+#   follows the *expected* reward, whose maximiser sits about 1.25 std from a kinked
+#   optimum on its gentler side; a learned std shrinks too slowly to close that gap.
 # The first experiment's settings are configs/ppo_raw_baseline.yaml.
 #   creep train --config configs/ppo_raw.yaml --seed 0 --set env.beta=0.85
 name: ppo_raw
@@ -19,14 +24,15 @@ env:
 ppo:
   n_envs: 256
   n_steps: 1                 # one-step episodes: a rollout is 256 independent bandit pulls
-  batch_size: 256            # one minibatch per epoch: 4x fewer updates than 64, same data
+  batch_size: 256            # one minibatch per epoch
   n_epochs: 10
   learning_rate: 3.0e-3
-  lr_schedule: linear
+  lr_schedule: linear        # the mean settles as the step size goes to 0
   gamma: 0.0                 # one-step episodes: the return is the reward
   gae_lambda: 0.0
   normalize_advantage: true
-  log_std_init: -1.0         # std 0.37 in action units (0.18 of a cycle for a phase)
+  log_std_init: -2.0         # std 0.14 in action units (0.07 of a cycle for a phase) ...
+  log_std_final: -8.0        # ... annealed linearly to 3.4e-4 (not learned)
   target_kl: 0.02
   net_arch: [64, 64]
 log:
