@@ -24,10 +24,7 @@ LOW = -0.15
 MAIN = {
     "reward": "longitudinal_continued",
     "phase_actions": "wrap",
-    "log_std_init": "-1.0",
-    "n_envs": "256",
-    "n_steps": "1",
-    "batch_size": "256",
+    "log_std_final": "-8.0",
 }
 """configs/ppo_raw.yaml's values of the settings its ablation varies."""
 

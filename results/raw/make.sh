@@ -11,3 +11,6 @@ $C compare $R --out results/raw
 $P results/raw/figures.py
 $P results/raw/census.py > results/raw/census.md
 $C evaluate $R/ppo_raw/beta=0.9/seed_0 --out results/raw/gait
+$C evaluate $R/ppo_raw_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/raw/gait_contextual
+$P results/raw/kink.py "$R/ppo_raw/beta=0.9,log_std_final=None"/seed_* $R/ppo_raw/beta=0.9/seed_* \
+  > results/raw/kink.md
