@@ -9,7 +9,7 @@ $P results/walk/baselines.py > results/walk/baselines.json
 $P results/walk/search_free_gaits.py --evals 2000 --out results/walk/search_free_gaits.json
 $P benchmarks/bench_walk.py > results/walk/bench.txt
 /usr/bin/time -f %U -o runs/walk/cma.time nice -n 15 $P results/walk/cma_policy.py --seeds 3 > results/walk/cma.json
-for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1"; do
+for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1" "0.85 2" "0.95 2" "0.85 3" "0.95 3"; do
   set -- $spec
   tag=b${1#0.}_s$2
   # one run at a time; its CPU seconds (user time) go to runs/walk/$tag.time
@@ -18,5 +18,6 @@ for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1"; do
       --config configs/ppo_walk.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
 done
 $P results/walk/plot.py runs/walk/*
+$P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.json
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video
