@@ -1,9 +1,10 @@
 #!/bin/sh
 # Regenerates results/insects/ (run from the repository root, after `make test` or
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
-# octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweep
-# (runs/insects/, gitignored; finished runs are skipped, so this resumes), its
-# comparisons and gait figures, all pasted into README.md.
+# octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweeps
+# (runs/insects/ and runs/insects_bounded/, gitignored; finished runs are skipped, so
+# this resumes), the census of the representation, comparisons and gait figures, all
+# pasted into README.md.
 set -e
 C=.venv/bin/creep
 I=runs/insects
@@ -22,4 +23,21 @@ $C evaluate $I/ppo_hexapod_contextual/default/seed_0 --beta 0.85 0.9 0.95 \
   --out $R/gait_hexapod_contextual > /dev/null
 .venv/bin/python $R/policy_keys.py $I/ppo_hexapod/*/seed_* $I/ppo_hexapod_contextual/*/seed_* \
   $I/ppo_octopod/*/seed_* > $R/policy_keys.md
+# second round (free sort keys, bounded mean; the tight body; the done-when check)
+J=runs/insects_bounded
+.venv/bin/python $R/census.py > $R/census.md
+$C sweep configs/sweep_insects_bounded.yaml --max-parallel 1
+$C compare $J/ppo_hexapod_bounded/beta=0.85 $J/ppo_hexapod_bounded/beta=0.9 \
+  $J/ppo_hexapod_bounded/beta=0.95 $J/ppo_hexapod_bounded_clipped_keys \
+  $J/oracle_hexapod/beta=0.85 $J/oracle_hexapod/beta=0.9 $J/oracle_hexapod/beta=0.95 \
+  --out $R/hexapod_bounded > /dev/null
+$C compare $J/ppo_hexapod_bounded/beta=0.88 $J/ppo_hexapod/beta=0.88 $J/oracle_hexapod/beta=0.88 \
+  --out $R/done_when > /dev/null
+$C compare $J/ppo_hexapod_bounded_tight $J/oracle_hexapod_tight --out $R/hexapod_tight > /dev/null
+$C compare $J/ppo_hexapod_bounded_contextual $J/oracle_hexapod_contextual \
+  --out $R/hexapod_bounded_contextual > /dev/null
+$C compare $J/ppo_octopod_bounded $J/oracle_octopod --out $R/octopod_bounded > /dev/null
+$C evaluate $J/ppo_hexapod_bounded/beta=0.88/seed_23 --out $R/gait_hexapod_bounded > /dev/null
+$C evaluate $J/ppo_hexapod_bounded_tight/beta=0.9/seed_0 --out $R/gait_hexapod_tight > /dev/null
+.venv/bin/python $R/basin.py $J/ppo_hexapod_bounded/*/seed_* > $R/basin.md
 .venv/bin/python $R/paste.py
