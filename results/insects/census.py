@@ -92,5 +92,44 @@ def main() -> None:
                 )
 
 
+def tight() -> None:
+    """The tight body of results/hexapod at beta = 0.9: uniform draws (free keys)."""
+    from creep_env.envs.vector import CreepingGaitVectorEnv
+
+    geo = LegGeometry([0.5, 0.5, 0.0, 0.0, -0.5, -0.5], 0.5)
+    beta, size = 0.9, 65_536
+    answer = oracle_best(N_LEGS, geo, beta)
+    assert answer.margin is not None
+    venv = CreepingGaitVectorEnv(
+        size, beta=beta, n_legs=N_LEGS, geometry=geo, key_actions="free", full_info=False
+    )
+    venv.reset(seed=SEED)
+    rng = np.random.default_rng(SEED)
+    space = venv.encoding.action_space
+    low, high = space.low, space.high
+    bad = pos = hits = 0
+    top = -math.inf
+    for _ in range(N // size):
+        acts = rng.uniform(low, high, (size, len(low))).astype(np.float32)
+        _, _, _, _, info = venv.step(acts)
+        fin = info["final_info"]
+        m = fin["margin_longitudinal"]
+        names = ["".join(map(str, q)) for q in fin["sequence_legs"]]
+        bad += int(fin["interference"].sum())
+        pos += int((m > 0).sum())
+        best = np.array([q in answer.sequences for q in names])
+        hits += int((best & (m >= 0.99 * answer.margin)).sum())
+        top = max(top, float(m.max()))
+    n = (N // size) * size
+    print(
+        f"\nTight body (hips 0.5, 0, -0.5, reach 0.5; same-side workspaces overlap by half a "
+        f"stride), beta = {beta}, free keys, {n:,} uniform draws: {bad / n:.2%} interfere "
+        f"(infeasible), {pos / n:.2%} have a positive margin, {hits / n:.4%} pass the "
+        f"success criterion (best: {', '.join(answer.sequences)}, {answer.margin:g} strides), "
+        f"best of N / optimum {top / answer.margin:.4f}."
+    )
+
+
 if __name__ == "__main__":
     main()
+    tight()
