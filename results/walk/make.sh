@@ -17,7 +17,11 @@ for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1" "0.85 2" "0.95 2" "0.85 3" "0.95
     /usr/bin/time -f %U -o runs/walk/$tag.time nice -n 15 .venv/bin/creep train \
       --config configs/ppo_walk.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
 done
-$P results/walk/plot.py runs/walk/*
+[ -f runs/walk/anneal_b95_s0/evaluation.json ] || \
+  /usr/bin/time -f %U -o runs/walk/anneal_b95_s0.time nice -n 15 .venv/bin/creep train \
+    --config configs/ppo_walk.yaml --seed 0 --set env.beta=0.95 --set ppo.log_std_final=-6 \
+    --set name=ppo_walk_anneal --out runs/walk/anneal_b95_s0 --quiet
+$P results/walk/plot.py runs/walk/b*
 $P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.json
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video
