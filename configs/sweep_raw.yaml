@@ -20,3 +20,8 @@ groups:
     grid: {env.beta: [0.90], env.kwargs.reward: [longitudinal]}
   - config: configs/ppo_raw.yaml
     grid: {env.beta: [0.90], env.kwargs.phase_actions: [clip]}
+  # the contextual policy with the std annealed only to exp(-6) (stable, but the kink's
+  # offset at that std exceeds 2% of the optimum at the lowest betas)
+  - config: configs/ppo_raw_contextual.yaml
+    grid: {ppo.log_std_final: [-6.0]}
+    seeds: [0, 1, 2, 3, 4]

@@ -12,5 +12,6 @@ $P results/raw/figures.py
 $P results/raw/census.py > results/raw/census.md
 $C evaluate $R/ppo_raw/beta=0.9/seed_0 --out results/raw/gait
 $C evaluate $R/ppo_raw_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/raw/gait_contextual
+$C evaluate "$R/ppo_raw_contextual/log_std_final=-6.0/seed_0" --out results/raw/gait_contextual_std6
 $P results/raw/kink.py "$R/ppo_raw/beta=0.9,log_std_final=None"/seed_* $R/ppo_raw/beta=0.9/seed_* \
   > results/raw/kink.md
