@@ -21,6 +21,10 @@ groups:
   - config: configs/ppo_hexapod_bounded.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
     seeds: [0, 1, 2]
+  # two more seeds where the three disagree
+  - config: configs/ppo_hexapod_bounded.yaml
+    grid: {env.beta: [0.85, 0.95]}
+    seeds: [3, 4]
   # the tight body of results/hexapod (hips 0.5, 0, -0.5, reach 0.5; same-side
   # workspaces overlap by half a stride): another winner
   - config: configs/ppo_hexapod_bounded.yaml
