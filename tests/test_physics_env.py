@@ -148,6 +148,17 @@ def test_bad_arguments_raise() -> None:
         CreepingGaitMujocoEnv(render_mode="human")
 
 
+def test_step_needs_a_reset_before_and_after_the_one_step() -> None:
+    env = CreepingGaitMujocoEnv(cycles=0.25)
+    with pytest.raises(gym.error.ResetNeeded, match="reset"):
+        env.step(CRAWL_EQ78)
+    env.reset(options={"beta": 0.9})
+    env.step(CRAWL_EQ78)
+    with pytest.raises(gym.error.ResetNeeded, match="episode has ended"):
+        env.step(CRAWL_EQ78)
+    env.close()
+
+
 def test_continued_reward_refused() -> None:
     # the continued margin (creep_env.continuation) is defined from the gait formula,
     # not measured: the MuJoCo env must refuse it rather than score it as longitudinal

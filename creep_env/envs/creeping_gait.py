@@ -25,9 +25,22 @@ from creep_env.spec import (
     with_arguments_table,
 )
 
-__all__ = ["ARGUMENTS_TABLE", "CreepingGaitEnv", "GaitTask", "RewardKind"]
+__all__ = ["ARGUMENTS_TABLE", "CreepingGaitEnv", "GaitTask", "RewardKind", "open_episode_beta"]
 
 ObsArray = NDArray[np.float32]
+
+
+def open_episode_beta(beta: float | None, ended: bool) -> float:
+    """The beta of the episode a one-step env may step in; ``ResetNeeded`` before the
+    first ``reset()`` and after the episode's one step (both gait-design envs)."""
+    if beta is None:
+        raise gym.error.ResetNeeded("call reset() before step()")
+    if ended:
+        raise gym.error.ResetNeeded(
+            "the episode has ended (terminated=True after its one step): call reset() before step()"
+        )
+    return beta
+
 
 _RENDER_ROW = ("render_mode", "str \\| None", "None", '"rgb_array" or "ansi"')
 ARGUMENTS_TABLE = arguments_table(extra=[_RENDER_ROW])
@@ -598,14 +611,7 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self, action: NDArray[np.float32]
     ) -> tuple[ObsArray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Evaluate one gait; the episode ends (``terminated=True``)."""
-        beta = self._beta
-        if beta is None:
-            raise gym.error.ResetNeeded("call reset() before step()")
-        if self._ended:
-            raise gym.error.ResetNeeded(
-                "the episode has ended (terminated=True after its one step): call reset() "
-                "before step()"
-            )
+        beta = open_episode_beta(self._beta, self._ended)
         reward, info = self.task.evaluate_action(action, beta)
         self._ended = True
         if self.render_mode is not None:

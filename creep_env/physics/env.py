@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from creep_env.envs.creeping_gait import GaitTask
+from creep_env.envs.creeping_gait import GaitTask, open_episode_beta
 from creep_env.gait import GaitFormula
 from creep_env.margins import min_longitudinal_margin, min_static_margin
 from creep_env.physics.model import Machine, MachineSpec
@@ -100,7 +100,8 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
 
     ## Episode End
 
-    Every episode is one step: ``terminated=True``, never truncated.
+    Every episode is one step: ``terminated=True``, never truncated. Stepping again
+    before ``reset()`` raises ``gymnasium.error.ResetNeeded``, as in CreepingGait-v0.
 
     ## Info
 
@@ -169,6 +170,7 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self.machine = Machine(MachineSpec(self.task.geometry, stride_m=float(stride_m)))
         self._renderer: Any = None
         self._beta: float | None = None
+        self._ended = False
         self.last_walk: WalkResult | None = None
 
     def reset(
@@ -181,6 +183,7 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         else:
             beta = self.task.sample_beta(self.np_random)
         self._beta = beta
+        self._ended = False
         self.last_walk = None
         return np.array([beta], dtype=np.float32), {"beta": beta}
 
@@ -204,10 +207,9 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self, action: NDArray[np.float32]
     ) -> tuple[ObsArray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Walk one gait in MuJoCo; the episode ends (``terminated=True``)."""
-        beta = self._beta
-        if beta is None:
-            raise gym.error.ResetNeeded("call reset() before step()")
+        beta = open_episode_beta(self._beta, self._ended)
         gait = self.encoding.decode(action, beta)
+        self._ended = True
         reward, info = self.score(gait)
         info = {"beta": beta, **info}
         return np.array([beta], dtype=np.float32), reward, True, False, info
