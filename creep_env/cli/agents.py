@@ -234,21 +234,22 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0 if ev["success"] else 1
 
 
-def register(sub: Any) -> None:
-    """Add ``train``, ``evaluate``, ``baseline``, ``compare`` and ``demo`` to ``creep``."""
+def _add_run_args(p: argparse.ArgumentParser, need_config: bool) -> None:
+    """Add the arguments ``train`` and ``baseline`` share (config, seed, overrides, folder)."""
+    p.add_argument("--config", required=need_config, help="experiment config (YAML)")
+    p.add_argument("--seed", type=int, default=None, help="seed (overrides the config)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a config key, e.g. --set ppo.learning_rate=1e-3 (repeatable)",
+    )
+    p.add_argument("--out", default=None, help="run folder (default runs/NAME/seed_N)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    def common(p: argparse.ArgumentParser, need_config: bool) -> None:
-        p.add_argument("--config", required=need_config, help="experiment config (YAML)")
-        p.add_argument("--seed", type=int, default=None, help="seed (overrides the config)")
-        p.add_argument(
-            "--set",
-            action="append",
-            metavar="KEY=VALUE",
-            help="override a config key, e.g. --set ppo.learning_rate=1e-3 (repeatable)",
-        )
-        p.add_argument("--out", default=None, help="run folder (default runs/NAME/seed_N)")
-        p.add_argument("--quiet", action="store_true", help="no progress bar")
 
+def _add_train(sub: Any) -> None:
+    """Add ``creep train``: PPO from a config into a run folder (``--resume`` continues one)."""
     p = sub.add_parser(
         "train",
         help="train PPO from a config into a run folder",
@@ -256,18 +257,24 @@ def register(sub: Any) -> None:
         "folder gets the resolved config, the command, checkpoints, TensorBoard logs, the "
         "learning curve (progress.csv), the model and the final evaluation.",
     )
-    common(p, need_config=False)
+    _add_run_args(p, need_config=False)
     p.add_argument("--resume", metavar="DIR", default=None, help="continue the run in DIR")
     p.set_defaults(handler=_cmd_train)
 
+
+def _add_baseline(sub: Any) -> None:
+    """Add ``creep baseline``: the non-learning references, with a run folder like train's."""
     p = sub.add_parser(
         "baseline",
         help="random search, CMA-ES or the exact oracle, with a run folder like train's",
     )
     p.add_argument("algo", choices=("random", "cma", "oracle"), help="which baseline")
-    common(p, need_config=True)
+    _add_run_args(p, need_config=True)
     p.set_defaults(handler=_cmd_baseline)
 
+
+def _add_evaluate(sub: Any) -> None:
+    """Add ``creep evaluate``: one run's deterministic policy over beta."""
     p = sub.add_parser(
         "evaluate",
         help="the deterministic policy's gait at each beta, with its margin and gaps",
@@ -282,6 +289,9 @@ def register(sub: Any) -> None:
     p.add_argument("--no-figure", action="store_true", help="skip gait.png")
     p.set_defaults(handler=_cmd_evaluate)
 
+
+def _add_compare(sub: Any) -> None:
+    """Add ``creep compare``: one table and figures over many runs and seeds."""
     p = sub.add_parser(
         "compare",
         help="one table and figures over runs and seeds",
@@ -293,6 +303,9 @@ def register(sub: Any) -> None:
     p.add_argument("--no-figures", action="store_true", help="tables only")
     p.set_defaults(handler=_cmd_compare)
 
+
+def _add_demo(sub: Any) -> None:
+    """Add ``creep demo``: the main job (train, evaluate, compare with the optimum)."""
     p = sub.add_parser(
         "demo",
         help="the main job: train the default config, evaluate, compare with the optimum",
@@ -302,3 +315,12 @@ def register(sub: Any) -> None:
     p.add_argument("--out", default=os.path.join("runs", "demo"))
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=_cmd_demo)
+
+
+def register(sub: Any) -> None:
+    """Add ``train``, ``evaluate``, ``baseline``, ``compare`` and ``demo`` to ``creep``."""
+    _add_train(sub)
+    _add_baseline(sub)
+    _add_evaluate(sub)
+    _add_compare(sub)
+    _add_demo(sub)
