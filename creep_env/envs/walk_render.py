@@ -26,14 +26,22 @@ _COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b")
 
 def render_walk(env: Any) -> NDArray[np.uint8]:
     """One RGB frame of a ``CreepingGaitWalkEnv``'s current state (uint8 ``(H, W, 3)``)."""
-    task, t = env.task, env.t
-    n = task.n_legs
     fig = Figure(figsize=(7.2, 5.4), dpi=80)
     top = fig.add_axes((0.08, 0.42, 0.88, 0.52))
     bottom = fig.add_axes((0.08, 0.08, 0.88, 0.26))
+    supporting = _draw_legs(top, env)
+    _draw_support(top, env, supporting)
+    _draw_gait_diagram(bottom, env)
+    return _to_rgb(fig)
+
+
+def _draw_legs(top: Any, env: Any) -> list[tuple[float, float]]:
+    """Draw each leg's workspace band and foot (filled: down, hollow: swinging to its landing
+    spot, with the swing's progress); return the supporting feet in the body frame."""
+    task, t = env.task, env.t
     hw = task.geometry.half_width
     supporting: list[tuple[float, float]] = []
-    for i in range(n):
+    for i in range(task.n_legs):
         y = task.delta[i]
         c = _COLOURS[i % len(_COLOURS)]
         top.add_patch(
@@ -50,6 +58,14 @@ def render_walk(env: Any) -> NDArray[np.uint8]:
             top.plot([land], [y], "o", mfc="none", mec=c, ms=11)
             top.text(land, y + 0.25 * hw, f"{frac:.0%}", ha="center", size=8, color=c)
         top.text(task.lo[i], y + 0.12 * hw, str(i + 1), size=9, color=c)
+    return supporting
+
+
+def _draw_support(top: Any, env: Any, supporting: list[tuple[float, float]]) -> None:
+    """Draw the support pattern, the COG with the pattern's cross-section on the x axis, and
+    the title with the current margin, the minimum so far and the optimum (as in Fig. 3)."""
+    task, t = env.task, env.t
+    hw = task.geometry.half_width
     hull = convex_hull(supporting)
     if len(hull) >= 3:
         top.add_patch(Polygon(hull, closed=True, fc="#cccccc", ec="k", alpha=0.5))
@@ -73,8 +89,12 @@ def render_walk(env: Any) -> NDArray[np.uint8]:
     top.set_ylim(-2.2 * hw, 2.2 * hw)
     top.set_xlabel("x (body frame, forward)")
     top.set_yticks([])
-    # gait diagram of the episode so far
-    start: dict[int, float] = {i: 0.0 for i in range(1, n + 1)}
+
+
+def _stance_intervals(env: Any) -> list[tuple[int, float, float]]:
+    """The episode's stance intervals ``(leg, start, end)`` from its lift/place events; a leg
+    still down is open up to now (every leg starts the episode down at time 0)."""
+    start: dict[int, float] = {i: 0.0 for i in range(1, env.task.n_legs + 1)}
     stance: list[tuple[int, float, float]] = []
     for time, leg, kind, _ in env.events:
         if kind == 0:
@@ -84,16 +104,27 @@ def render_walk(env: Any) -> NDArray[np.uint8]:
             start[leg] = time
     for leg, s in start.items():
         if env.down[leg - 1]:
-            stance.append((leg, s, t))
-    for leg, s, e in stance:
+            stance.append((leg, s, env.t))
+    return stance
+
+
+def _draw_gait_diagram(bottom: Any, env: Any) -> None:
+    """Draw the gait diagram of the episode so far: stance bars per leg over time, the
+    current time and the warm-up (grey)."""
+    task, n = env.task, env.task.n_legs
+    for leg, s, e in _stance_intervals(env):
         bottom.barh(leg, e - s, left=s, color=_COLOURS[(leg - 1) % len(_COLOURS)], height=0.6)
-    bottom.axvline(t, color="k", lw=0.8)
+    bottom.axvline(env.t, color="k", lw=0.8)
     bottom.axvspan(0.0, task.warmup, color="#eeeeee", zorder=0)
     bottom.set_xlim(0.0, task.horizon)
     bottom.set_ylim(n + 0.6, 0.4)
     bottom.set_yticks(range(1, n + 1))
     bottom.set_ylabel("leg")
     bottom.set_xlabel("time (grey: warm-up)")
+
+
+def _to_rgb(fig: Figure) -> NDArray[np.uint8]:
+    """Draw ``fig`` with the Agg backend and return its pixels as uint8 RGB (alpha dropped)."""
     canvas = FigureCanvasAgg(fig)
     canvas.draw()  # type: ignore[no-untyped-call]
     rgba = np.asarray(canvas.buffer_rgba())  # type: ignore[no-untyped-call]
