@@ -254,6 +254,7 @@ def probe(
 def _probe(
     gait: GaitFormula, t: float, machine: Machine, hold_s: float | None, tilt_limit_rad: float
 ) -> ProbeResult:
+    """``probe`` after its checks: pose the machine, load it and hold, read the verdict."""
     spec = machine.spec
     t = t % 1.0
     stance = gait.support(t)
@@ -266,11 +267,62 @@ def _probe(
     dt = spec.timestep_s
     load_steps = round(LOAD_S / dt)
     n_steps = load_steps + max(1, round(hold_s / dt))
+    hold = _load_and_hold(machine, gait, t, stance, load_steps, n_steps, tilt_limit_rad)
+    contacts = tuple(machine.contact_points())
+    on_floor = machine.feet_on_floor()
+    lost = tuple(leg for leg in stance if leg not in on_floor)
+    lon, sta = machine.measured_margins()
+    tilt = machine.tilt()
+    stable = not lost and not hold.stray and hold.max_tilt <= tilt_limit_rad
+    return ProbeResult(
+        t=t,
+        stable=stable,
+        stance_legs=stance,
+        contact_legs=contacts,
+        lost_legs=lost,
+        stray_contact=hold.stray,
+        tilt_rad=tilt,
+        max_tilt_rad=hold.max_tilt,
+        margin_longitudinal=float(lon),
+        margin_static=float(sta),
+        kinematic_longitudinal=longitudinal_margin(kin_points),
+        kinematic_static=kin_static,
+        hold_s=max(0, hold.done - load_steps) * dt,
+        tip_time_s=None if hold.tip_step is None else hold.tip_step * dt,
+    )
+
+
+@dataclass(frozen=True)
+class _Hold:
+    """What the load-and-hold phase saw (steps in ``spec.timestep_s``)."""
+
+    done: int
+    """Steps simulated (fewer than asked if the machine fell)."""
+    max_tilt: float
+    """Largest body tilt seen, radians."""
+    stray: bool
+    """A lifted foot or the body touched the floor."""
+    tip_step: int | None
+    """First step at which the machine strayed, tilted too far or lost a supporting foot."""
+
+
+def _load_and_hold(
+    machine: Machine,
+    gait: GaitFormula,
+    t: float,
+    stance: tuple[int, ...],
+    load_steps: int,
+    n_steps: int,
+    tilt_limit_rad: float,
+) -> _Hold:
+    """Withdraw the support force at the centre of mass over ``load_steps`` while the
+    stance motors push down with the static loads, then let gravity alone act, up to
+    ``n_steps`` in all; watch for tilt, stray contacts and lost feet every few steps."""
     weight = float(np.sum(machine.model.body_mass)) * GRAVITY_M_PER_S2
     support = machine.data.xfrc_applied[machine.torso_id]
     # the stance legs' motors push their feet down with the static loads as the weight
     # comes on: the servos then hold the poses without deflecting (rigid legs, Def. 1)
-    feet = probe_pose(gait, t, spec)
+    feet = probe_pose(gait, t, machine.spec)
     idx = [leg - 1 for leg in stance]
     loads = static_loads(feet[idx, :2], weight)
     n3 = 3 * gait.n_legs
@@ -304,25 +356,4 @@ def _probe(
                 break  # fallen: nothing left to learn
     finally:
         support[:] = 0.0
-    contacts = tuple(machine.contact_points())
-    on_floor = machine.feet_on_floor()
-    lost = tuple(leg for leg in stance if leg not in on_floor)
-    lon, sta = machine.measured_margins()
-    tilt = machine.tilt()
-    stable = not lost and not stray and max_tilt <= tilt_limit_rad
-    return ProbeResult(
-        t=t,
-        stable=stable,
-        stance_legs=stance,
-        contact_legs=contacts,
-        lost_legs=lost,
-        stray_contact=stray,
-        tilt_rad=tilt,
-        max_tilt_rad=max_tilt,
-        margin_longitudinal=float(lon),
-        margin_static=float(sta),
-        kinematic_longitudinal=longitudinal_margin(kin_points),
-        kinematic_static=kin_static,
-        hold_s=max(0, done - load_steps) * dt,
-        tip_time_s=None if tip_step is None else tip_step * dt,
-    )
+    return _Hold(done=done, max_tilt=max_tilt, stray=stray, tip_step=tip_step)
