@@ -372,13 +372,7 @@ def walk_robot(
     frame_s: float = 1.0 / 30.0,
 ) -> RobotWalkResult:
     """Walk ``gait`` (4 legs) with an articulated robot (``ROBOTS``); see the module."""
-    if robot not in ROBOTS:
-        raise GaitError(f"unknown robot {robot!r}; choose one of {', '.join(ROBOTS)}")
-    if gait.n_legs != 4:
-        raise GaitError(f"the {robot} has 4 legs, the gait {gait.n_legs}")
-    for name, value in (("cycles", cycles), ("period_s", period_s), ("stride_m", stride_m)):
-        if not (math.isfinite(value) and value > 0.0):
-            raise GaitError(f"{name} = {value} must be a positive number")
+    _check_walk_args(gait, robot, cycles, period_s, stride_m)
     wall0 = time.perf_counter()
     ant = AntRobot(stride_m=stride_m)
     m, d = ant.model, ant.data
@@ -393,44 +387,9 @@ def walk_robot(
         if on_frame is not None and k % frame_every == 0:
             on_frame(ant, t0)
     start = np.array(d.xpos[ant.torso_id])
-    events = [e.time for e in gait.events()]
-    guard = 0.01
-    n_steps = round(cycles * period_s / dt)
-    sample_every = max(1, round(0.002 * period_s / dt))
-    peak = np.zeros(m.nu)
-    min_lon = math.inf
-    max_tilt = 0.0
-    max_err = 0.0
-    max_lat = 0.0
-    tip_t: float | None = None
-    t = t0
-    k = 0
-    while k < n_steps:
-        k += 1
-        t = t0 + k * dt / period_s
-        targets = ant.targets(gait, t, period_s, lift_m)
-        ant.command(targets)
-        mujoco.mj_step(m, d)
-        peak = np.maximum(peak, np.abs(d.actuator_force))
-        if on_frame is not None and k % frame_every == 0:
-            on_frame(ant, t)
-        if k % sample_every:
-            continue
-        tilt = ant.tilt()
-        max_tilt = max(max_tilt, tilt)
-        for leg, target in targets.items():
-            p = ant._foot(leg, np.array([d.qpos[ant.qadr[leg][0]], d.qpos[ant.qadr[leg][1]]]))
-            max_err = max(max_err, math.hypot(p[0] - target[0], p[2] - target[2]))
-            if gait.in_stance(leg, t):
-                max_lat = max(max_lat, abs(p[1] - ant.nominal[leg][1]))
-        _, other = ant.support()
-        if tilt > TILT_LIMIT_RAD or other:
-            tip_t = t
-            break
-        phase = t % 1.0
-        near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
-        if near >= guard and t - t0 >= guard:
-            min_lon = min(min_lon, ant.measured_margin())
+    w = _drive_robot(
+        ant, gait, t0, round(cycles * period_s / dt), period_s, lift_m, on_frame, frame_every
+    )
     end = np.array(d.xpos[ant.torso_id])
     c, s = math.cos(ant.heading()), math.sin(ant.heading())
     dist = c * (end[0] - start[0]) + s * (end[1] - start[1])
@@ -440,21 +399,117 @@ def walk_robot(
     ]
     return RobotWalkResult(
         robot=robot,
-        cycles=t - t0,
+        cycles=w.t - t0,
         period_s=period_s,
         stride_m=stride_m,
         distance_strides=float(dist / stride_m),
-        tipped=tip_t is not None,
-        tip_time=tip_t,
-        min_margin_longitudinal=float(min_lon),
+        tipped=w.tip_t is not None,
+        tip_time=w.tip_t,
+        min_margin_longitudinal=float(w.min_lon),
         kinematic_margin_longitudinal=min_longitudinal_margin(ant.mapped_gait(gait)),
-        max_tilt_rad=max_tilt,
-        peak_torque_nm={str(n): float(v) for n, v in zip(names, peak, strict=True)},
-        max_foot_error_m=max_err,
-        max_lateral_error_m=max_lat,
+        max_tilt_rad=w.max_tilt,
+        peak_torque_nm={str(n): float(v) for n, v in zip(names, w.peak, strict=True)},
+        max_foot_error_m=w.max_err,
+        max_lateral_error_m=w.max_lat,
         sim_time_s=float(d.time),
         wall_time_s=time.perf_counter() - wall0,
     )
+
+
+def _check_walk_args(
+    gait: GaitFormula, robot: str, cycles: float, period_s: float, stride_m: float
+) -> None:
+    """Reject an unknown robot, a gait without 4 legs and non-positive durations or strides
+    with a one-line ``GaitError``."""
+    if robot not in ROBOTS:
+        raise GaitError(f"unknown robot {robot!r}; choose one of {', '.join(ROBOTS)}")
+    if gait.n_legs != 4:
+        raise GaitError(f"the {robot} has 4 legs, the gait {gait.n_legs}")
+    for name, value in (("cycles", cycles), ("period_s", period_s), ("stride_m", stride_m)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise GaitError(f"{name} = {value} must be a positive number")
+
+
+@dataclass
+class _RobotWatch:
+    """Running extremes of a robot walk (``walk_robot``'s result fields), updated as it goes."""
+
+    t: float
+    """Gait time reached, cycles."""
+    peak: npt.NDArray[np.float64]
+    """Largest absolute force of each actuator so far."""
+    min_lon: float = math.inf
+    max_tilt: float = 0.0
+    max_err: float = 0.0
+    max_lat: float = 0.0
+    tip_t: float | None = None
+
+
+def _drive_robot(
+    ant: AntRobot,
+    gait: GaitFormula,
+    t0: float,
+    n_steps: int,
+    period_s: float,
+    lift_m: float,
+    on_frame: FrameCallback | None,
+    frame_every: int,
+) -> _RobotWatch:
+    """Command the gait's foot targets for ``n_steps`` MuJoCo steps from gait time ``t0``,
+    recording the actuators' peak forces every step and the rest every few (``_sample``);
+    stop early if the robot tips."""
+    m, d = ant.model, ant.data
+    dt = float(m.opt.timestep)
+    events = [e.time for e in gait.events()]
+    sample_every = max(1, round(0.002 * period_s / dt))
+    w = _RobotWatch(t=t0, peak=np.zeros(m.nu))
+    k = 0
+    while k < n_steps:
+        k += 1
+        t = t0 + k * dt / period_s
+        w.t = t
+        targets = ant.targets(gait, t, period_s, lift_m)
+        ant.command(targets)
+        mujoco.mj_step(m, d)
+        w.peak = np.maximum(w.peak, np.abs(d.actuator_force))
+        if on_frame is not None and k % frame_every == 0:
+            on_frame(ant, t)
+        if k % sample_every:
+            continue
+        if _sample(ant, gait, t, t0, targets, events, w):
+            break
+    return w
+
+
+def _sample(
+    ant: AntRobot,
+    gait: GaitFormula,
+    t: float,
+    t0: float,
+    targets: dict[int, npt.NDArray[np.float64]],
+    events: list[float],
+    w: _RobotWatch,
+) -> bool:
+    """Update ``w`` with the tilt, the foot errors and (away from support events, where the
+    contact set changes) the measured margin at gait time ``t``; True if the robot tipped."""
+    d = ant.data
+    guard = 0.01
+    tilt = ant.tilt()
+    w.max_tilt = max(w.max_tilt, tilt)
+    for leg, target in targets.items():
+        p = ant._foot(leg, np.array([d.qpos[ant.qadr[leg][0]], d.qpos[ant.qadr[leg][1]]]))
+        w.max_err = max(w.max_err, math.hypot(p[0] - target[0], p[2] - target[2]))
+        if gait.in_stance(leg, t):
+            w.max_lat = max(w.max_lat, abs(p[1] - ant.nominal[leg][1]))
+    _, other = ant.support()
+    if tilt > TILT_LIMIT_RAD or other:
+        w.tip_t = t
+        return True
+    phase = t % 1.0
+    near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
+    if near >= guard and t - t0 >= guard:
+        w.min_lon = min(w.min_lon, ant.measured_margin())
+    return False
 
 
 def record_robot_walk(
