@@ -277,18 +277,13 @@ def _walk(
     stop_on_tip: bool,
     wall0: float,
 ) -> WalkResult:
+    """``walk`` after its checks, at the timestep ``dt``: settle, launch, walk, measure."""
     lam, lift = machine.spec.stride_m, machine.spec.lift_height_m
     weight = float(np.sum(machine.model.body_mass)) * GRAVITY_M_PER_S2
     t0 = start_time(gait)
-    pos0 = foot_motion(gait, t0, lam, lift, period_s)[0]
-    machine.pose(pos0)
-    machine.set_foot_targets(pos0, loads=foot_loads(gait, t0, pos0[:, :2], weight))
     settle_steps = round(SETTLE_S / dt)
     frame_every = max(1, round(frame_s / dt))
-    for k in range(settle_steps):
-        machine.step()
-        if on_frame is not None and k % frame_every == 0:
-            on_frame(machine, t0)
+    _settle(machine, gait, t0, period_s, weight, settle_steps, on_frame, frame_every)
     start = machine.body_position()
     heading0 = machine.heading()
     # a flying start: body and feet at their walking velocities (see Machine.launch)
@@ -299,15 +294,7 @@ def _walk(
     # the guard never hides more than a fifth of the shortest swing
     guard = min([EVENT_GUARD, *(0.2 * (1.0 - b) for b in gait.beta if b < 1.0)])
     events = [e.time for e in gait.events()]
-    max_tilt = machine.tilt()
-    min_lon = math.inf
-    min_sta = math.inf
-    min_cop = math.inf
-    max_cop_off = 0.0
-    matched = 0
-    samples = 0
-    tip_t: float | None = None
-    tip_margins: tuple[float, float] | None = None
+    w = _WalkWatch(max_tilt=machine.tilt())
     stop_s = math.inf  # simulated walking time at which to stop (after a tip)
     k = 0
     t = 0.0
@@ -322,49 +309,130 @@ def _walk(
             on_frame(machine, t)
         if k % sample_every:
             continue
-        tilt = machine.tilt()
-        max_tilt = max(max_tilt, tilt)
-        if tip_t is None:
-            phase = t % 1.0
-            near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
-            if near >= guard and t - t0 >= LAUNCH_GUARD:  # the launch rings briefly
-                samples += 1
-                support = machine.support_points_strides()
-                matched += tuple(support) == gait.support(phase)
-                pts = list(support.values())
-                lon, sta = longitudinal_margin(pts), static_margin(pts)
-                min_lon = min(min_lon, lon)
-                min_sta = min(min_sta, sta)
-                cop = machine.centre_of_pressure()
-                if cop is None:
-                    min_cop = -math.inf
-                else:
-                    cx, cy = machine.to_strides(cop)
-                    max_cop_off = max(max_cop_off, math.hypot(cx, cy))
-                    min_cop = min(min_cop, longitudinal_margin([(x - cx, y - cy) for x, y in pts]))
-            if tilt > tilt_limit_rad or machine.body_touches_floor():
-                tip_t = t
-                tip_margins = machine.measured_margins()
-                if stop_on_tip:
-                    stop_s = k * dt + tail_s
-    end = machine.body_position()
+        if _sample(machine, gait, t, t0, guard, events, tilt_limit_rad, w) and stop_on_tip:
+            stop_s = k * dt + tail_s
+    distance = _distance_m(start, machine.body_position(), heading0)
+    return _walk_result(w, t - t0, period_s, distance, lam, (settle_steps + k) * dt, wall0)
+
+
+def _distance_m(
+    start: npt.NDArray[np.float64], end: npt.NDArray[np.float64], heading0: float
+) -> float:
+    """Distance (m) from ``start`` to ``end`` along the initial heading ``heading0``."""
     c, s = math.cos(heading0), math.sin(heading0)
-    distance = c * (end[0] - start[0]) + s * (end[1] - start[1])
+    return float(c * (end[0] - start[0]) + s * (end[1] - start[1]))
+
+
+def _walk_result(
+    w: _WalkWatch,
+    cycles: float,
+    period_s: float,
+    distance: float,
+    lam: float,
+    sim_time_s: float,
+    wall0: float,
+) -> WalkResult:
+    """The ``WalkResult`` of a walk of ``cycles`` cycles from what ``w`` recorded."""
     return WalkResult(
-        cycles=t - t0,
+        cycles=cycles,
         period_s=period_s,
         distance_m=float(distance),
         distance_strides=float(distance / lam),
-        max_tilt_rad=max_tilt,
-        min_margin_longitudinal=float(min_lon),
-        min_margin_static=float(min_sta),
-        tipped=tip_t is not None,
-        tip_time=tip_t,
-        tip_margin_longitudinal=None if tip_margins is None else float(tip_margins[0]),
-        tip_margin_static=None if tip_margins is None else float(tip_margins[1]),
-        support_agreement=matched / samples if samples else 0.0,
-        min_cop_margin_longitudinal=float(min_cop),
-        max_cop_offset=max_cop_off,
-        sim_time_s=(settle_steps + k) * dt,
+        max_tilt_rad=w.max_tilt,
+        min_margin_longitudinal=float(w.min_lon),
+        min_margin_static=float(w.min_sta),
+        tipped=w.tip_t is not None,
+        tip_time=w.tip_t,
+        tip_margin_longitudinal=None if w.tip_margins is None else float(w.tip_margins[0]),
+        tip_margin_static=None if w.tip_margins is None else float(w.tip_margins[1]),
+        support_agreement=w.matched / w.samples if w.samples else 0.0,
+        min_cop_margin_longitudinal=float(w.min_cop),
+        max_cop_offset=w.max_cop_off,
+        sim_time_s=sim_time_s,
         wall_time_s=time.perf_counter() - wall0,
     )
+
+
+def _settle(
+    machine: Machine,
+    gait: GaitFormula,
+    t0: float,
+    period_s: float,
+    weight: float,
+    settle_steps: int,
+    on_frame: FrameCallback | None,
+    frame_every: int,
+) -> None:
+    """Pose the machine at gait time ``t0`` with its feet loaded as ``foot_loads`` says and
+    let it settle for ``settle_steps`` steps (frames show the settling, at time ``t0``)."""
+    lam, lift = machine.spec.stride_m, machine.spec.lift_height_m
+    pos0 = foot_motion(gait, t0, lam, lift, period_s)[0]
+    machine.pose(pos0)
+    machine.set_foot_targets(pos0, loads=foot_loads(gait, t0, pos0[:, :2], weight))
+    for k in range(settle_steps):
+        machine.step()
+        if on_frame is not None and k % frame_every == 0:
+            on_frame(machine, t0)
+
+
+@dataclass
+class _WalkWatch:
+    """Running extremes and counts of a walk (``WalkResult``'s fields), updated per sample."""
+
+    max_tilt: float
+    min_lon: float = math.inf
+    min_sta: float = math.inf
+    min_cop: float = math.inf
+    max_cop_off: float = 0.0
+    matched: int = 0
+    """Samples whose feet on the floor are the gait's support pattern."""
+    samples: int = 0
+    tip_t: float | None = None
+    tip_margins: tuple[float, float] | None = None
+
+
+def _sample(
+    machine: Machine,
+    gait: GaitFormula,
+    t: float,
+    t0: float,
+    guard: float,
+    events: list[float],
+    tilt_limit_rad: float,
+    w: _WalkWatch,
+) -> bool:
+    """Update ``w`` at gait time ``t``: the tilt always; until a tip, the measured support
+    and margins (away from support events and the launch, where contacts ring) and the
+    tip test. True if the machine tipped at this sample."""
+    tilt = machine.tilt()
+    w.max_tilt = max(w.max_tilt, tilt)
+    if w.tip_t is not None:
+        return False
+    phase = t % 1.0
+    near = min(min(abs(phase - e), 1.0 - abs(phase - e)) for e in events)
+    if near >= guard and t - t0 >= LAUNCH_GUARD:  # the launch rings briefly
+        _measure_support(machine, gait, phase, w)
+    if tilt > tilt_limit_rad or machine.body_touches_floor():
+        w.tip_t = t
+        w.tip_margins = machine.measured_margins()
+        return True
+    return False
+
+
+def _measure_support(machine: Machine, gait: GaitFormula, phase: float, w: _WalkWatch) -> None:
+    """Count whether the feet on the floor are the gait's support pattern at ``phase`` and
+    update the measured margins: around the COG, and around the centre of pressure."""
+    w.samples += 1
+    support = machine.support_points_strides()
+    w.matched += tuple(support) == gait.support(phase)
+    pts = list(support.values())
+    lon, sta = longitudinal_margin(pts), static_margin(pts)
+    w.min_lon = min(w.min_lon, lon)
+    w.min_sta = min(w.min_sta, sta)
+    cop = machine.centre_of_pressure()
+    if cop is None:
+        w.min_cop = -math.inf
+    else:
+        cx, cy = machine.to_strides(cop)
+        w.max_cop_off = max(w.max_cop_off, math.hypot(cx, cy))
+        w.min_cop = min(w.min_cop, longitudinal_margin([(x - cx, y - cy) for x, y in pts]))
