@@ -175,18 +175,23 @@ def build_inertia(spec: MachineSpec) -> tuple[float, float, float]:
 
 def build_mjcf(spec: MachineSpec) -> str:
     """MJCF text of the machine described by ``spec`` (legs named ``leg1``..``legn``)."""
-    lam = spec.stride_m
-    hips = spec.hip_positions_m()
-    g = spec.geometry
-    half_len, half_wid, half_th = _body_box(spec)
-    m = spec.body_mass_kg
-    ixx, iyy, izz = build_inertia(spec)
-    # critical damping of the body's mass on three legs
-    kv = spec.servo_damping
-    leg_drop = spec.body_height_m - spec.foot_radius_m
-    reach = max(g.reach) * lam
-
     root = ET.Element("mujoco", model=f"ideal_machine_{spec.n_legs}_legs")
+    _add_settings(root, spec)
+    torso = _add_world(root, spec)
+    actuators = ET.SubElement(root, "actuator")
+    feedforward: list[str] = []
+    for i, (hx, hy) in enumerate(spec.hip_positions_m()):
+        feedforward += _add_leg(torso, actuators, spec, i + 1, hx, hy)
+    for joint in feedforward:  # after the servos: ctrl[3n:] are the feed-forward forces
+        ET.SubElement(actuators, "motor", name=f"{joint}_ff", joint=joint)
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")
+
+
+def _add_settings(root: ET.Element, spec: MachineSpec) -> None:
+    """Add the simulation options (timestep, gravity, integrator, friction cone), the
+    offscreen buffer, the floor's checker texture and the default geom (no collisions
+    unless a geom asks for them; the contact's friction and softness)."""
     ET.SubElement(root, "compiler", angle="radian", autolimits="true")
     ET.SubElement(
         root,
@@ -226,6 +231,12 @@ def build_mjcf(spec: MachineSpec) -> str:
         solimp=_fmt(0.99, 0.999, 0.001, 0.5, 2.0),
     )
 
+
+def _add_world(root: ET.Element, spec: MachineSpec) -> ET.Element:
+    """Add the light, the floor and the free torso (a uniform box whose mass and inertia
+    are the whole body's, with a site at the COG); return the torso's element."""
+    half_len, half_wid, half_th = _body_box(spec)
+    ixx, iyy, izz = build_inertia(spec)
     world = ET.SubElement(root, "worldbody")
     ET.SubElement(
         world, "light", pos=_fmt(0.0, 0.0, 3.0), dir=_fmt(0.0, 0.0, -1.0), diffuse=".8 .8 .8"
@@ -243,7 +254,11 @@ def build_mjcf(spec: MachineSpec) -> str:
     torso = ET.SubElement(world, "body", name="torso", pos=_fmt(0.0, 0.0, spec.body_height_m))
     ET.SubElement(torso, "freejoint", name="root")
     ET.SubElement(
-        torso, "inertial", pos=_fmt(0.0, 0.0, 0.0), mass=_fmt(m), diaginertia=_fmt(ixx, iyy, izz)
+        torso,
+        "inertial",
+        pos=_fmt(0.0, 0.0, 0.0),
+        mass=_fmt(spec.body_mass_kg),
+        diaginertia=_fmt(ixx, iyy, izz),
     )
     ET.SubElement(
         torso,
@@ -256,63 +271,75 @@ def build_mjcf(spec: MachineSpec) -> str:
         contype=str(_FOOT_GROUP),
     )
     ET.SubElement(torso, "site", name="cog", size=_fmt(0.01), rgba="1 0.8 0 1")
-    actuators = ET.SubElement(root, "actuator")
-    feedforward: list[str] = []
-    for i, (hx, hy) in enumerate(hips):
-        leg = i + 1
-        ET.SubElement(
-            torso,
-            "site",
-            name=f"hip{leg}",
-            pos=_fmt(hx, hy, -half_th),
-            size=_fmt(0.012),
-            rgba="0.15 0.15 0.15 1",
-        )
-        ET.SubElement(  # visual only: a strut from the spine to the hip
-            torso,
-            "geom",
-            name=f"strut{leg}",
-            type="capsule",
-            fromto=_fmt(hx, 0.0, -half_th, hx, hy, -half_th),
-            size=_fmt(0.006),
-            mass="0",
-            rgba="0.25 0.45 0.75 1",
-        )
-        foot = ET.SubElement(torso, "body", name=f"leg{leg}", pos=_fmt(hx, hy, -leg_drop))
-        for axis, vec in (("x", (1.0, 0.0, 0.0)), ("y", (0.0, 1.0, 0.0)), ("z", (0.0, 0.0, 1.0))):
-            ET.SubElement(
-                foot,
-                "joint",
-                name=f"leg{leg}_{axis}",
-                type="slide",
-                axis=_fmt(*vec),
-                armature=_fmt(spec.leg_armature_kg),
-                range=_fmt(-4.0 * reach - lam, 4.0 * reach + lam),
-                limited="false",
-            )
-            ET.SubElement(
-                actuators,
-                "position",
-                name=f"leg{leg}_{axis}",
-                joint=f"leg{leg}_{axis}",
-                kp=_fmt(spec.leg_stiffness_n_per_m),
-                kv=_fmt(kv),
-            )
-            feedforward.append(f"leg{leg}_{axis}")
+    return torso
+
+
+def _add_hip(torso: ET.Element, leg: int, hx: float, hy: float, half_th: float) -> None:
+    """Add leg ``leg``'s hip site under the body at ``(hx, hy)`` and a strut (visual only)
+    from the spine to it."""
+    ET.SubElement(
+        torso,
+        "site",
+        name=f"hip{leg}",
+        pos=_fmt(hx, hy, -half_th),
+        size=_fmt(0.012),
+        rgba="0.15 0.15 0.15 1",
+    )
+    ET.SubElement(  # visual only: a strut from the spine to the hip
+        torso,
+        "geom",
+        name=f"strut{leg}",
+        type="capsule",
+        fromto=_fmt(hx, 0.0, -half_th, hx, hy, -half_th),
+        size=_fmt(0.006),
+        mass="0",
+        rgba="0.25 0.45 0.75 1",
+    )
+
+
+def _add_leg(
+    torso: ET.Element, actuators: ET.Element, spec: MachineSpec, leg: int, hx: float, hy: float
+) -> list[str]:
+    """Add leg ``leg`` with its hip at ``(hx, hy)`` (metres): the hip (``_add_hip``), a
+    foot sphere on three slide joints (x, y, z) and a position servo on each; return the
+    joint names (their feed-forward motors come after all the servos)."""
+    lam = spec.stride_m
+    leg_drop = spec.body_height_m - spec.foot_radius_m
+    reach = max(spec.geometry.reach) * lam
+    _add_hip(torso, leg, hx, hy, _body_box(spec)[2])
+    foot = ET.SubElement(torso, "body", name=f"leg{leg}", pos=_fmt(hx, hy, -leg_drop))
+    joints: list[str] = []
+    for axis, vec in (("x", (1.0, 0.0, 0.0)), ("y", (0.0, 1.0, 0.0)), ("z", (0.0, 0.0, 1.0))):
         ET.SubElement(
             foot,
-            "geom",
-            name=f"foot{leg}",
-            type="sphere",
-            size=_fmt(spec.foot_radius_m),
-            mass=_fmt(spec.foot_mass),
-            rgba="0.1 0.1 0.35 1" if leg % 2 else "0.45 0.1 0.45 1",
-            contype=str(_FOOT_GROUP),
+            "joint",
+            name=f"leg{leg}_{axis}",
+            type="slide",
+            axis=_fmt(*vec),
+            armature=_fmt(spec.leg_armature_kg),
+            range=_fmt(-4.0 * reach - lam, 4.0 * reach + lam),
+            limited="false",
         )
-    for joint in feedforward:  # after the servos: ctrl[3n:] are the feed-forward forces
-        ET.SubElement(actuators, "motor", name=f"{joint}_ff", joint=joint)
-    ET.indent(root)
-    return ET.tostring(root, encoding="unicode")
+        ET.SubElement(
+            actuators,
+            "position",
+            name=f"leg{leg}_{axis}",
+            joint=f"leg{leg}_{axis}",
+            kp=_fmt(spec.leg_stiffness_n_per_m),
+            kv=_fmt(spec.servo_damping),
+        )
+        joints.append(f"leg{leg}_{axis}")
+    ET.SubElement(
+        foot,
+        "geom",
+        name=f"foot{leg}",
+        type="sphere",
+        size=_fmt(spec.foot_radius_m),
+        mass=_fmt(spec.foot_mass),
+        rgba="0.1 0.1 0.35 1" if leg % 2 else "0.45 0.1 0.45 1",
+        contype=str(_FOOT_GROUP),
+    )
+    return joints
 
 
 class Machine:
