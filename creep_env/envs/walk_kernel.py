@@ -100,6 +100,27 @@ def _lift_due(
 
 
 @_jit
+def _touch_down(
+    r: int, fs: F, down: B, pend: B, rs: F, geo: F, c: F, ev: F, ecount: NDArray[np.int64]
+) -> None:
+    """Land row r's feet due at its time t (within the instant), placements first: each at
+    its target, deciding (``pend``), lifting at its workspace's rear end unless it decides
+    otherwise; then lift the feet due by the end of the instant."""
+    t = rs[T, r]
+    due = t + c[TOL]
+    for i in range(down.shape[1]):
+        if not down[r, i] and fs[LAND_T, r, i] <= due:
+            down[r, i] = True
+            if ev.shape[1]:
+                _log(r, t, i, 1, fs[TARGET, r, i], ev, ecount)
+            fs[P, r, i] = fs[TARGET, r, i] + t
+            fs[TD_T, r, i] = t
+            fs[LIFT_X, r, i] = geo[LO, i]
+            pend[r, i] = True
+    _lift_due(r, due, fs, down, pend, rs, c, ev, ecount)
+
+
+@_jit
 def _advance(
     r: int, fs: F, down: B, pend: B, rs: F, fell: B, geo: F, c: F, ev: F,
     ecount: NDArray[np.int64], x: F, m_now: F,
@@ -167,17 +188,7 @@ def _advance(
     if t > warm:
         rs[SCORE, r] = max(lowest, c[FLOOR])
     if t < horizon:
-        due = t + tol  # touchdowns within the instant land now, placements first
-        for i in range(n):
-            if not down[r, i] and fs[LAND_T, r, i] <= due:
-                down[r, i] = True
-                if ev.shape[1]:
-                    _log(r, t, i, 1, fs[TARGET, r, i], ev, ecount)
-                fs[P, r, i] = fs[TARGET, r, i] + t
-                fs[TD_T, r, i] = t
-                fs[LIFT_X, r, i] = geo[LO, i]
-                pend[r, i] = True
-        _lift_due(r, due, fs, down, pend, rs, c, ev, ecount)
+        _touch_down(r, fs, down, pend, rs, geo, c, ev, ecount)
     return (0.0 if math.isnan(rs[SCORE, r]) else rs[SCORE, r]) - old
 
 
