@@ -121,6 +121,35 @@ def _touch_down(
 
 
 @_jit
+def _fall(r: int, rs: F, fell: B, c: F, old: float) -> float:
+    """Row r falls (its supporting feet do not straddle the body on a piece of positive
+    length): margin ``-inf``, the floored score, the episode ends; the reward (``old``:
+    the score before this step, 0 before the window)."""
+    rs[LOW, r] = -math.inf
+    rs[SCORE, r] = c[FLOOR]
+    fell[r] = True
+    return float(c[FLOOR] - old)
+
+
+@_jit
+def _arrive(
+    r: int, lowest: float, old: float, fs: F, down: B, pend: B, rs: F, geo: F, c: F, ev: F,
+    ecount: NDArray[np.int64],
+) -> float:  # fmt: skip
+    """Row r has walked to its next touchdown (or the horizon) with minimum margin
+    ``lowest``: record it and the floored score (past the warm-up), land the feet due
+    (before the horizon); the reward (``old``: the score before this step, 0 before the
+    window)."""
+    t = rs[T, r]
+    rs[LOW, r] = lowest
+    if t > c[WARM]:
+        rs[SCORE, r] = max(lowest, c[FLOOR])
+    if t < c[HORIZON]:
+        _touch_down(r, fs, down, pend, rs, geo, c, ev, ecount)
+    return (0.0 if math.isnan(rs[SCORE, r]) else rs[SCORE, r]) - old
+
+
+@_jit
 def _advance(
     r: int, fs: F, down: B, pend: B, rs: F, fell: B, geo: F, c: F, ev: F,
     ecount: NDArray[np.int64], x: F, m_now: F,
@@ -162,10 +191,7 @@ def _advance(
             t_next = t_end
         if t_next > t:  # a piece of positive length with constant support
             if not (left and right):
-                rs[LOW, r] = -math.inf
-                rs[SCORE, r] = c[FLOOR]
-                fell[r] = True
-                return float(c[FLOOR] - old)
+                return _fall(r, rs, fell, c, old)
             if t_next > warm:
                 # the piece's start (with no lift-off at the first piece's start, the
                 # support of m_now); its end only for the last piece: a lift-off at the
@@ -183,13 +209,7 @@ def _advance(
             break
         until = t_next
         first = False
-    t = rs[T, r]
-    rs[LOW, r] = lowest
-    if t > warm:
-        rs[SCORE, r] = max(lowest, c[FLOOR])
-    if t < horizon:
-        _touch_down(r, fs, down, pend, rs, geo, c, ev, ecount)
-    return (0.0 if math.isnan(rs[SCORE, r]) else rs[SCORE, r]) - old
+    return _arrive(r, lowest, old, fs, down, pend, rs, geo, c, ev, ecount)
 
 
 @_jit
