@@ -125,8 +125,19 @@ class PPOConfig:
     batch_size: int = _f(64, "Minibatch size; must divide n_envs * n_steps.", ge=2)
     n_epochs: int = _f(10, "Passes over each rollout.", ge=1)
     learning_rate: float = _f(3e-4, "Adam step size (initial value with lr_schedule).", gt=0.0)
-    lr_schedule: Literal["constant", "linear"] = _f(
-        "constant", "'constant', or 'linear' decay to 0 over total_steps."
+    lr_schedule: Literal["constant", "linear", "std"] = _f(
+        "constant",
+        "'constant', 'linear' decay to 0 over total_steps, or 'std': proportional to the "
+        "scheduled exploration std (needs log_std_final).",
+    )
+    vf_learning_rate: float | None = _f(
+        None,
+        "PPO: the value net's own Adam step size, decayed by vf_lr_schedule (null: the "
+        "policy's learning_rate and lr_schedule).",
+        gt=0.0,
+    )
+    vf_lr_schedule: Literal["constant", "linear"] = _f(
+        "linear", "With vf_learning_rate: 'constant', or 'linear' decay to 0 over total_steps."
     )
     gamma: float = _f(0.99, "Discount (irrelevant for one-step episodes).", ge=0.0, le=1.0)
     gae_lambda: float = _f(0.95, "GAE lambda (irrelevant for one-step episodes).", ge=0.0, le=1.0)
@@ -571,6 +582,16 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(
             f"{_where('ppo.bounded_mean', source)}: is for the plain Gaussian policy, not "
             "with ppo.use_sde: true"
+        )
+    if cfg.ppo.lr_schedule == "std" and cfg.ppo.log_std_final is None:
+        raise ConfigError(
+            f"{_where('ppo.lr_schedule', source)}: 'std' follows the exploration schedule; "
+            "set ppo.log_std_final"
+        )
+    if cfg.ppo.vf_learning_rate is not None and cfg.algo != "ppo":
+        raise ConfigError(
+            f"{_where('ppo.vf_learning_rate', source)}: a separate value-net step size is "
+            f"for algo: ppo, not {cfg.algo}"
         )
     if cfg.ppo.log_std_final is not None and cfg.ppo.use_sde:
         raise ConfigError(

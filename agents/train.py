@@ -52,6 +52,7 @@ from agents.config import (
     OFF_POLICY_ALGOS,
     RL_ALGOS,
     ExperimentConfig,
+    PPOConfig,
     check_runnable,
     config_to_dict,
 )
@@ -135,7 +136,12 @@ def _policy_kwargs(cfg: ExperimentConfig) -> dict[str, Any]:
 
 
 def _policy(cfg: ExperimentConfig) -> Any:
-    """SB3's "MlpPolicy", or ``agents.policies.BoundedMeanPolicy`` (``ppo.bounded_mean``)."""
+    """SB3's "MlpPolicy", or ``agents.policies.BoundedMeanPolicy`` (``ppo.bounded_mean``);
+    with ``ppo.vf_learning_rate``, their ``agents.value_lr`` versions (two Adam groups)."""
+    if cfg.ppo.vf_learning_rate is not None:
+        from agents.value_lr import SplitBoundedMeanPolicy, SplitPolicy
+
+        return SplitBoundedMeanPolicy if cfg.ppo.bounded_mean else SplitPolicy
     if not cfg.ppo.bounded_mean:
         return "MlpPolicy"
     from agents.policies import BoundedMeanPolicy
@@ -143,10 +149,38 @@ def _policy(cfg: ExperimentConfig) -> Any:
     return BoundedMeanPolicy
 
 
-def _schedule(value: float, kind: str) -> Any:
+def _schedule(value: float, kind: str, log_std_span: float = 0.0) -> Any:
+    """SB3's learning rate: ``value``, its linear decay to 0, or (``kind == "std"``) ``value``
+    times ``exp(log_std_span * (1 - progress_remaining))``, which is proportional to the
+    exploration std of ``ppo.log_std_final`` (``log_std_span = final - init``)."""
     from stable_baselines3.common.utils import LinearSchedule
 
+    if kind == "std":
+        return lambda remaining: value * math.exp(log_std_span * (1.0 - remaining))
     return LinearSchedule(value, 0.0, 1.0) if kind == "linear" else value
+
+
+def _log_std_span(p: PPOConfig) -> float:
+    return 0.0 if p.log_std_final is None else p.log_std_final - p.log_std_init
+
+
+def _vf_lr_schedule(cfg: ExperimentConfig) -> Any:
+    p = cfg.ppo
+    assert p.vf_learning_rate is not None
+    from stable_baselines3.common.utils import ConstantSchedule
+
+    sched = _schedule(p.vf_learning_rate, p.vf_lr_schedule)
+    return sched if callable(sched) else ConstantSchedule(sched)
+
+
+def _algorithm(cfg: ExperimentConfig) -> Any:
+    """``algorithm_class(cfg.algo)``, or ``agents.value_lr.ValueLRPPO`` with
+    ``ppo.vf_learning_rate``."""
+    if cfg.algo == "ppo" and cfg.ppo.vf_learning_rate is not None:
+        from agents.value_lr import ValueLRPPO
+
+        return ValueLRPPO
+    return algorithm_class(cfg.algo)
 
 
 def algorithm_class(algo: str) -> Any:
@@ -186,7 +220,7 @@ def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     return A2C(
         _policy(cfg),
         venv,
-        learning_rate=_schedule(p.learning_rate, p.lr_schedule),
+        learning_rate=_schedule(p.learning_rate, p.lr_schedule, _log_std_span(p)),
         n_steps=p.n_steps,
         **_on_policy_kwargs(cfg, tb_dir),
     )
@@ -242,17 +276,19 @@ def _build_off_policy(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> 
 def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     """The configured algorithm on ``venv`` (seeded with ``cfg.seed``): PPO or A2C from
     ``cfg.ppo``, TD3 or SAC from ``cfg.offpolicy``."""
-    from stable_baselines3 import PPO
-
     if cfg.algo == "a2c":
         return _build_a2c(cfg, venv, tb_dir)
     if cfg.algo in OFF_POLICY_ALGOS:
         return _build_off_policy(cfg, venv, tb_dir)
     p = cfg.ppo
-    return PPO(
+    extra: dict[str, Any] = {}
+    if p.vf_learning_rate is not None:
+        extra["vf_lr_schedule"] = _vf_lr_schedule(cfg)
+    return _algorithm(cfg)(
         _policy(cfg),
         venv,
-        learning_rate=_schedule(p.learning_rate, p.lr_schedule),
+        **extra,
+        learning_rate=_schedule(p.learning_rate, p.lr_schedule, _log_std_span(p)),
         n_steps=p.n_steps,
         batch_size=p.batch_size,
         n_epochs=p.n_epochs,
@@ -562,12 +598,14 @@ def _train_locked(
     venv.seed(cfg.seed)
     tb_dir = run / "tb" if cfg.log.tensorboard else None
     if ckpt is not None:
-        model = algorithm_class(cfg.algo).load(
+        model = _algorithm(cfg).load(
             str(ckpt),
             env=venv,
             device="cpu",
             tensorboard_log=None if tb_dir is None else str(tb_dir),
         )
+        if cfg.algo == "ppo" and cfg.ppo.vf_learning_rate is not None:
+            model.vf_lr_schedule = _vf_lr_schedule(cfg)
         _restore(model, venv, ckpt, cfg.seed)
         buffer = ckpt.with_suffix(_BUFFER)
         if hasattr(model, "load_replay_buffer") and buffer.exists():

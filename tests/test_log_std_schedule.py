@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import zipfile
 from pathlib import Path
 
@@ -84,3 +85,59 @@ def test_log_std_follows_the_schedule_and_resume_is_exact(tmp_path: Path) -> Non
     assert main(["train", "--resume", str(c), "--quiet"]) == 0
     assert gaits(c) == gaits(a)
     assert log_std(c / "model.zip") == log_std(a / "model.zip")
+
+
+def test_lr_schedule_std_follows_the_exploration_std(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from agents.config import load_config
+    from agents.train import _log_std_span, _schedule
+
+    cfg = load_config(
+        schedule_config(tmp_path, **{"ppo.lr_schedule": "std", "ppo.learning_rate": 1e-3})
+    )
+    lr = _schedule(cfg.ppo.learning_rate, cfg.ppo.lr_schedule, _log_std_span(cfg.ppo))
+    for remaining in (1.0, 0.5, 0.0):  # SB3's progress_remaining
+        std_ratio = math.exp(-4.0 * (1.0 - remaining))  # std / initial std, log std -1 -> -5
+        assert lr(remaining) == pytest.approx(1e-3 * std_ratio)
+
+    bad = schedule_config(tmp_path, **{"ppo.lr_schedule": "std", "ppo.log_std_final": None})
+    assert main(["train", "--config", str(bad), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "ppo.lr_schedule" in err and "Traceback" not in err
+
+
+@pytest.mark.train
+def test_vf_learning_rate_has_its_own_group_loads_and_resumes(tmp_path: Path) -> None:
+    from stable_baselines3 import PPO
+
+    from agents.value_lr import value_parameters
+
+    changes = {
+        "ppo.lr_schedule": "std",
+        "ppo.learning_rate": 1e-3,
+        "ppo.vf_learning_rate": 2e-3,
+        "ppo.vf_lr_schedule": "constant",
+    }
+    cfg = schedule_config(tmp_path, **changes)
+    a = tmp_path / "a"
+    assert main(["train", "--config", str(cfg), "--seed", "1", "--out", str(a), "--quiet"]) == 0
+    model = PPO.load(str(a / "model.zip"), device="cpu")  # as `creep evaluate` loads it
+    policy_group, value_group = model.policy.optimizer.param_groups
+    assert {id(p) for p in value_group["params"]} == {id(p) for p in value_parameters(model.policy)}
+    # the last update ran at the end (progress remaining 0): the value net's constant
+    # step, the policy's proportional to the std (log std -1 -> -5)
+    assert value_group["lr"] == pytest.approx(2e-3)
+    assert policy_group["lr"] == pytest.approx(1e-3 * math.exp(-4.0))
+
+    c = tmp_path / "c"
+    assert main(["train", "--config", str(cfg), "--seed", "1", "--out", str(c), "--quiet"]) == 0
+    for f in ("evaluation.json", "model.zip"):
+        (c / f).unlink()
+    for f in (c / "checkpoints").glob("step_512.*"):
+        f.unlink()
+    assert main(["train", "--resume", str(c), "--quiet"]) == 0
+    assert gaits(c) == gaits(a)
+    assert log_std(c / "model.zip") == log_std(a / "model.zip")
+    bad = schedule_config(tmp_path, **{**changes, "algo": "a2c"})
+    assert main(["train", "--config", str(bad), "--out", str(tmp_path / "r"), "--quiet"]) == 2
