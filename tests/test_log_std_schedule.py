@@ -66,6 +66,19 @@ def gaits(run: Path) -> list[dict]:  # type: ignore[type-arg]
     return [p["gait"] for p in data["points"]]
 
 
+def assert_resume_is_exact(cfg: Path, c: Path, a: Path) -> None:
+    """Train ``cfg`` (seed 1) into ``c``, cut it back to its step-256 checkpoint,
+    resume it: it must end as the uninterrupted run ``a`` (same gaits, same log std)."""
+    assert main(["train", "--config", str(cfg), "--seed", "1", "--out", str(c), "--quiet"]) == 0
+    for f in ("evaluation.json", "model.zip"):
+        (c / f).unlink()
+    for f in (c / "checkpoints").glob("step_512.*"):
+        f.unlink()
+    assert main(["train", "--resume", str(c), "--quiet"]) == 0
+    assert gaits(c) == gaits(a)
+    assert log_std(c / "model.zip") == log_std(a / "model.zip")
+
+
 @pytest.mark.train
 def test_log_std_follows_the_schedule_and_resume_is_exact(tmp_path: Path) -> None:
     cfg = schedule_config(tmp_path)
@@ -76,15 +89,7 @@ def test_log_std_follows_the_schedule_and_resume_is_exact(tmp_path: Path) -> Non
     assert log_std(a / "model.zip") == pytest.approx([expected] * 7, abs=1e-6)
     assert log_std(a / "checkpoints" / "step_256.zip") == pytest.approx([-3.0] * 7, abs=1e-6)
 
-    c = tmp_path / "c"
-    assert main(["train", "--config", str(cfg), "--seed", "1", "--out", str(c), "--quiet"]) == 0
-    for f in ("evaluation.json", "model.zip"):
-        (c / f).unlink()
-    for f in (c / "checkpoints").glob("step_512.*"):
-        f.unlink()
-    assert main(["train", "--resume", str(c), "--quiet"]) == 0
-    assert gaits(c) == gaits(a)
-    assert log_std(c / "model.zip") == log_std(a / "model.zip")
+    assert_resume_is_exact(cfg, tmp_path / "c", a)
 
 
 def test_lr_schedule_std_follows_the_exploration_std(
@@ -130,14 +135,6 @@ def test_vf_learning_rate_has_its_own_group_loads_and_resumes(tmp_path: Path) ->
     assert value_group["lr"] == pytest.approx(2e-3)
     assert policy_group["lr"] == pytest.approx(1e-3 * math.exp(-4.0))
 
-    c = tmp_path / "c"
-    assert main(["train", "--config", str(cfg), "--seed", "1", "--out", str(c), "--quiet"]) == 0
-    for f in ("evaluation.json", "model.zip"):
-        (c / f).unlink()
-    for f in (c / "checkpoints").glob("step_512.*"):
-        f.unlink()
-    assert main(["train", "--resume", str(c), "--quiet"]) == 0
-    assert gaits(c) == gaits(a)
-    assert log_std(c / "model.zip") == log_std(a / "model.zip")
+    assert_resume_is_exact(cfg, tmp_path / "c", a)
     bad = schedule_config(tmp_path, **{**changes, "algo": "a2c"})
     assert main(["train", "--config", str(bad), "--out", str(tmp_path / "r"), "--quiet"]) == 2
