@@ -1,7 +1,9 @@
-"""Random ordered-encoding actions that hit the evaluators' hard cases, shared by the
-tests of the single-env and the batched specialised evaluators."""
+"""Random ordered-encoding actions that hit the evaluators' hard cases, and the rewards
+of the same actions from the single and the vector env, shared by the env tests."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
@@ -33,3 +35,20 @@ def ordered_betas(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
     pick = rng.random(size) < 0.2
     beta[pick] = rng.choice([b for b in special if b >= lo], int(pick.sum()))
     return beta
+
+
+def single_and_vector_rewards(acts: np.ndarray, **settings: Any) -> tuple[Any, list[Any]]:
+    """Rewards of the same ``(N, dim)`` actions from one vector env of N and from the
+    single env stepped N times, both built from ``settings``."""
+    from creep_env.envs.creeping_gait import CreepingGaitEnv
+    from creep_env.envs.vector import CreepingGaitVectorEnv
+
+    env = CreepingGaitEnv(**settings)
+    venv = CreepingGaitVectorEnv(len(acts), **settings)
+    venv.reset(seed=0)
+    _, vector, *_ = venv.step(acts)
+    single = []
+    for a in acts:
+        env.reset(seed=0)
+        single.append(env.step(a)[1])
+    return vector, single

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from action_samples import single_and_vector_rewards
 
 from creep_env.envs.creeping_gait import CreepingGaitEnv
 from creep_env.envs.encodings import KEY_FREE_BOUND, make_encoding
-from creep_env.envs.vector import CreepingGaitVectorEnv
 
 
 @pytest.mark.parametrize("n", [4, 6, 8])
@@ -44,15 +44,9 @@ def test_keys_past_one_face_tie_when_clipped_and_not_when_free() -> None:
 def test_env_single_and_vector_agree_with_free_keys(n: int) -> None:
     rng = np.random.default_rng(1)
     acts = rng.normal(0, 5, (64, 3 * n - 1)).astype(np.float32)
-    kw = {"beta": 0.9, "n_legs": n, "key_actions": "free", "full_info": False}
-    env = CreepingGaitEnv(**kw)  # type: ignore[arg-type]
-    venv = CreepingGaitVectorEnv(64, **kw)  # type: ignore[arg-type]
-    venv.reset(seed=0)
-    _, vr, *_ = venv.step(acts)
-    rs = []
-    for a in acts:
-        env.reset(seed=0)
-        rs.append(env.step(a)[1])
+    vr, rs = single_and_vector_rewards(
+        acts, beta=0.9, n_legs=n, key_actions="free", full_info=False
+    )
     np.testing.assert_array_equal(vr, rs)
 
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from action_samples import single_and_vector_rewards
 
 from creep_env.envs.creeping_gait import CreepingGaitEnv
 from creep_env.envs.encodings import PHASE_WRAP_BOUND, make_encoding
-from creep_env.envs.vector import CreepingGaitVectorEnv
 
 
 def test_wrapped_phases_decode_like_their_value_in_the_box() -> None:
@@ -36,14 +36,7 @@ def test_wrapped_phases_decode_like_their_value_in_the_box() -> None:
 def test_env_single_and_vector_agree_with_wrapped_phases() -> None:
     rng = np.random.default_rng(1)
     acts = rng.normal(0, 3, (64, 7)).astype(np.float32)
-    env = CreepingGaitEnv(beta=0.85, encoding="raw", phase_actions="wrap")
-    venv = CreepingGaitVectorEnv(64, beta=0.85, encoding="raw", phase_actions="wrap")
-    venv.reset(seed=0)
-    _, vr, *_ = venv.step(acts)
-    rs = []
-    for a in acts:
-        env.reset(seed=0)
-        rs.append(env.step(a)[1])
+    vr, rs = single_and_vector_rewards(acts, beta=0.85, encoding="raw", phase_actions="wrap")
     np.testing.assert_allclose(vr, rs, atol=1e-12)
 
 
