@@ -140,6 +140,11 @@ class PPOConfig:
         "linear", "With vf_learning_rate: 'constant', or 'linear' decay to 0 over total_steps."
     )
     gamma: float = _f(0.99, "Discount (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    discount_per_time: bool = _f(
+        False,
+        "Semi-Markov discount: gamma per unit of env time, gamma ** dt between decisions "
+        "dt apart (the env reports info['dt']; agents.time_discount). False: per step.",
+    )
     gae_lambda: float = _f(0.95, "GAE lambda (irrelevant for one-step episodes).", ge=0.0, le=1.0)
     clip_range: float = _f(0.2, "PPO ratio clip.", gt=0.0)
     ent_coef: float = _f(0.0, "Entropy bonus coefficient.", ge=0.0)
@@ -151,6 +156,14 @@ class PPOConfig:
         None,
         "Exploration schedule: the log std is not learned but moved linearly from "
         "log_std_init to this value over total_steps (null: learned, SB3's default).",
+    )
+    log_std_anneal_start: float = _f(
+        0.0,
+        "With log_std_final: the fraction of total_steps during which the log std is "
+        "still learned; from then it moves linearly from its learned value to "
+        "log_std_final (0: from log_std_init, over the whole run).",
+        ge=0.0,
+        lt=1.0,
     )
     net_arch: list[int] = _f([64, 64], "Hidden layer sizes of the policy and value nets.", ge=1)  # noqa: RUF009  (a field() with docs)
     activation: Literal["tanh", "relu"] = _f("tanh", "Hidden activation.")
@@ -513,6 +526,11 @@ def _check_env(cfg: ExperimentConfig, source: str) -> None:
             f"{_where(key, source)}: the walking env has one duty factor, env.beta, "
             "and is evaluated there"
         )
+    if cfg.walking and cfg.env.encoding != "ordered":
+        raise ConfigError(
+            f"{_where('env.encoding', source)}: the walking env has no action encoding "
+            "(docs/walk.md); leave env.encoding out"
+        )
     try:
         spec = WalkSpec if cfg.walking else TaskSpec
         spec.from_kwargs(kwargs, who="env")
@@ -588,6 +606,21 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
             f"{_where('ppo.lr_schedule', source)}: 'std' follows the exploration schedule; "
             "set ppo.log_std_final"
         )
+    if cfg.ppo.log_std_anneal_start > 0.0 and cfg.ppo.log_std_final is None:
+        raise ConfigError(
+            f"{_where('ppo.log_std_anneal_start', source)}: starts the exploration "
+            "schedule; set ppo.log_std_final"
+        )
+    if cfg.ppo.log_std_anneal_start > 0.0 and cfg.ppo.lr_schedule == "std":
+        raise ConfigError(
+            f"{_where('ppo.lr_schedule', source)}: 'std' follows a schedule from the start; "
+            "not with ppo.log_std_anneal_start > 0"
+        )
+    if cfg.ppo.discount_per_time and not cfg.walking:
+        raise ConfigError(
+            f"{_where('ppo.discount_per_time', source)}: needs an env that reports the "
+            f"time between decisions ({WALK_ENV_ID}), not {cfg.env.id}"
+        )
     if cfg.ppo.vf_learning_rate is not None and cfg.algo != "ppo":
         raise ConfigError(
             f"{_where('ppo.vf_learning_rate', source)}: a separate value-net step size is "
@@ -624,7 +657,8 @@ def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> Exper
 
 
 def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
-    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON."""
+    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON. A walking
+    config has no ``env.encoding`` (the walking env has none)."""
 
     def plain(v: Any) -> Any:
         if isinstance(v, tuple | list):
@@ -633,7 +667,10 @@ def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
             return {k: plain(x) for k, x in v.items()}
         return v
 
-    return {k: plain(v) for k, v in dataclasses.asdict(cfg).items()}
+    out = {k: plain(v) for k, v in dataclasses.asdict(cfg).items()}
+    if cfg.walking:
+        del out["env"]["encoding"]
+    return out
 
 
 def _yaml() -> Any:

@@ -195,7 +195,13 @@ def algorithm_class(algo: str) -> Any:
 def _on_policy_kwargs(cfg: ExperimentConfig, tb_dir: Path | None) -> dict[str, Any]:
     """The keyword arguments PPO and A2C take alike from the ``ppo`` section."""
     p = cfg.ppo
+    buffer: dict[str, Any] = {}
+    if p.discount_per_time:
+        from agents.time_discount import TimeDiscountRolloutBuffer
+
+        buffer["rollout_buffer_class"] = TimeDiscountRolloutBuffer
     return {
+        **buffer,
         "gamma": p.gamma,
         "gae_lambda": p.gae_lambda,
         "ent_coef": p.ent_coef,
@@ -298,25 +304,48 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     )
 
 
-def scheduled_log_std(cfg: ExperimentConfig, env_steps: int) -> float | None:
-    """The log std that ``ppo.log_std_final`` prescribes after ``env_steps`` steps (linear
-    from ``ppo.log_std_init`` at 0 to ``ppo.log_std_final`` at ``total_steps``), or None
-    when the log std is learned."""
+def anneal_start_steps(cfg: ExperimentConfig) -> float:
+    """The step count at which the exploration schedule starts
+    (``ppo.log_std_anneal_start * total_steps``)."""
+    return cfg.ppo.log_std_anneal_start * cfg.total_steps
+
+
+def scheduled_log_std(cfg: ExperimentConfig, env_steps: int, origin: Any = None) -> Any:
+    """The log std that ``ppo.log_std_final`` prescribes after ``env_steps`` steps, or
+    None while it is learned (no schedule, or before ``anneal_start_steps``): linear from
+    ``origin`` at ``anneal_start_steps`` to ``ppo.log_std_final`` at ``total_steps``.
+    ``origin`` (a float or one value per action dimension) is the learned log std at
+    the start of the schedule; None: ``ppo.log_std_init``."""
     p = cfg.ppo
     if p.log_std_final is None or cfg.algo not in ("ppo", "a2c"):
         return None
-    frac = min(1.0, env_steps / cfg.total_steps)
-    return p.log_std_init + (p.log_std_final - p.log_std_init) * frac
+    s0 = anneal_start_steps(cfg)
+    if env_steps < s0:
+        return None
+    start = p.log_std_init if origin is None else origin
+    frac = min(1.0, (env_steps - s0) / (cfg.total_steps - s0))
+    return start + (p.log_std_final - start) * frac
 
 
-def _set_log_std(model: Any, cfg: ExperimentConfig) -> None:
-    """Under an exploration schedule, freeze the policy's log std (no gradient, so Adam
-    leaves it alone) at its scheduled value for the current step count."""
-    value = scheduled_log_std(cfg, int(model.num_timesteps))
-    if value is not None:
-        log_std = model.policy.log_std
-        log_std.requires_grad_(False)
+def _set_log_std(model: Any, cfg: ExperimentConfig, state: dict[str, Any]) -> None:
+    """Under an exploration schedule, from its start on, freeze the policy's log std (no
+    gradient, so Adam leaves it alone) at its scheduled value for the current step
+    count. A schedule that starts late (``ppo.log_std_anneal_start``) starts from the
+    log std learned so far, kept in ``state["anneal_from"]`` (saved with checkpoints)."""
+    import torch
+
+    steps = int(model.num_timesteps)
+    if scheduled_log_std(cfg, steps) is None:
+        return
+    log_std = model.policy.log_std
+    if cfg.ppo.log_std_anneal_start > 0.0 and state.get("anneal_from") is None:
+        state["anneal_from"] = log_std.detach().cpu().numpy().astype(np.float64).copy()
+    value = scheduled_log_std(cfg, steps, state.get("anneal_from"))
+    log_std.requires_grad_(False)
+    if isinstance(value, float):
         log_std.data.fill_(value)
+    else:
+        log_std.data.copy_(torch.as_tensor(value, dtype=log_std.dtype))
 
 
 # ------------------------------------------------------------------ checkpoints
@@ -474,6 +503,7 @@ def _make_callback(
                 "env_state": venv.get_state() if cfg.walking else None,
                 "last_obs": self.model._last_obs,
                 "last_episode_starts": self.model._last_episode_starts,
+                "log_std_anneal_from": state.get("anneal_from"),
             }
             log.sync()
             meta = {
@@ -485,7 +515,7 @@ def _make_callback(
 
         def _on_rollout_start(self) -> None:
             # parameters are those after the last update; the next rollout starts here
-            _set_log_std(self.model, cfg)
+            _set_log_std(self.model, cfg, state)
             if self.num_timesteps >= self.next_eval:
                 self._log_row()
                 self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * (
@@ -507,8 +537,9 @@ def _make_callback(
     return RunCallback()
 
 
-def _restore(model: Any, venv: Any, ckpt: Path, seed: int) -> None:
-    """The generators and the next observation of checkpoint ``ckpt``."""
+def _restore(model: Any, venv: Any, ckpt: Path, seed: int, state: dict[str, Any]) -> None:
+    """The generators, the next observation and the exploration schedule's origin
+    (``state["anneal_from"]``) of checkpoint ``ckpt``."""
     import torch
 
     aux = torch.load(str(ckpt.with_suffix("")) + ".rng.pt", weights_only=False)
@@ -523,6 +554,7 @@ def _restore(model: Any, venv: Any, ckpt: Path, seed: int) -> None:
         inner._beta = aux["env_beta"]
     model._last_obs = aux["last_obs"]
     model._last_episode_starts = aux["last_episode_starts"]
+    state["anneal_from"] = aux.get("log_std_anneal_from")
 
 
 def train(
@@ -606,13 +638,17 @@ def _train_locked(
         )
         if cfg.algo == "ppo" and cfg.ppo.vf_learning_rate is not None:
             model.vf_lr_schedule = _vf_lr_schedule(cfg)
-        _restore(model, venv, ckpt, cfg.seed)
+        _restore(model, venv, ckpt, cfg.seed, state)
         buffer = ckpt.with_suffix(_BUFFER)
         if hasattr(model, "load_replay_buffer") and buffer.exists():
             model.load_replay_buffer(str(buffer))
     else:
         model = build_model(cfg, venv, tb_dir)
-    callback = _make_callback(cfg, run, log, state, quiet)
+    callback: Any = _make_callback(cfg, run, log, state, quiet)
+    if cfg.algo in ("ppo", "a2c") and cfg.ppo.discount_per_time:
+        from agents.time_discount import TimeDiscountCallback
+
+        callback = [callback, TimeDiscountCallback()]
     remaining = cfg.total_steps - start
     if remaining > 0:
         model.learn(

@@ -40,6 +40,7 @@ def test_the_walking_config_loads() -> None:
         ({"kwargs": {"warmup": -1.0}}, "env.kwargs"),
         ({"kwargs": {"encoding": "raw"}}, "env.kwargs"),
         ({"beta_range": [0.8, 0.9], "beta": None}, "env.beta_range"),
+        ({"encoding": "raw"}, "env.encoding"),
     ],
 )
 def test_walking_settings_are_checked_by_the_walk_spec(change: dict, key: str) -> None:
@@ -83,6 +84,8 @@ def test_creep_train_evaluate_compare_and_resume(
     a, c = tmp_path / "a", tmp_path / "c"
     assert main(["train", "--config", str(cfg), "--out", str(a), "--quiet"]) == 0
     ev = json.loads((a / "evaluation.json").read_text(encoding="utf-8"))
+    assert "encoding" not in yaml.safe_load((a / "config.yaml").read_text())["env"]
+    assert "encoding" not in ev["config"]["env"]
     assert {"sequences", "ratio_min", "success", "points", "episodes", "env_steps"} <= set(ev)
     assert ev["env_steps"] == 1024 and len(ev["episodes"]) == 17
     header = (a / "progress.csv").read_text(encoding="utf-8").splitlines()[0]

@@ -5,7 +5,10 @@ SB3 semantics: ``reset()`` returns only observations; ``step`` returns ``dones``
 per-env info dicts. A finished row's dict has ``terminal_observation`` (float32
 ``(6n + 4,)``), ``TimeLimit.truncated`` (False: episodes end by time or a fall, which
 are true ends), ``episode_return`` (the window's floored minimum margin), ``margin``
-(None for a fall or ``-inf``), ``fell`` and ``optimum``. ``seed(s)`` seeds the next
+(None for a fall or ``-inf``), ``fell`` and ``optimum``. Every row's dict has ``dt``: the
+time from the decision just taken to the row's next one (to the end of the episode for a
+finished row; 0 between decisions at the same instant), which the semi-Markov discount of
+``ppo.discount_per_time`` (``agents.time_discount``) reads. ``seed(s)`` seeds the next
 ``reset`` of the whole batch (one generator).
 """
 
@@ -53,16 +56,21 @@ class CreepingGaitWalkSB3VecEnv(BatchVecEnv):
 
     def step_wait(self) -> VecEnvStepReturn:
         """One decision of every sub-environment (finished rows restart)."""
+        t0 = self.venv.state.t.copy()
         obs, rewards, terminated, truncated, info = self.venv.step(self._pop_actions())
         self._returns += rewards
-        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         dones = terminated | truncated
+        t1 = info["time"].copy()
+        if dones.any():
+            t1[dones] = info["final_info"]["time"][dones]
+        dt = (t1 - t0).tolist()
+        infos: list[dict[str, Any]] = [{"dt": d} for d in dt]
         if dones.any():
             final = info["final_info"]
             for k in np.flatnonzero(dones):
                 m = float(final["margin"][k])
                 opt = float(final["optimum"][k])
-                infos[k] = {
+                infos[k] |= {
                     "terminal_observation": info["final_obs"][k].copy(),
                     "TimeLimit.truncated": False,
                     "episode_return": float(self._returns[k]),
