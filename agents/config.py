@@ -128,7 +128,7 @@ class PPOConfig:
     lr_schedule: Literal["constant", "linear", "std"] = _f(
         "constant",
         "'constant', 'linear' decay to 0 over total_steps, or 'std': proportional to the "
-        "scheduled exploration std (needs log_std_final).",
+        "scheduled exploration std (needs log_std_final; constant while the std is learned).",
     )
     vf_learning_rate: float | None = _f(
         None,
@@ -610,11 +610,6 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(
             f"{_where('ppo.log_std_anneal_start', source)}: starts the exploration "
             "schedule; set ppo.log_std_final"
-        )
-    if cfg.ppo.log_std_anneal_start > 0.0 and cfg.ppo.lr_schedule == "std":
-        raise ConfigError(
-            f"{_where('ppo.lr_schedule', source)}: 'std' follows a schedule from the start; "
-            "not with ppo.log_std_anneal_start > 0"
         )
     if cfg.ppo.discount_per_time and not cfg.walking:
         raise ConfigError(

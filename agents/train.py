@@ -160,6 +160,36 @@ def _schedule(value: float, kind: str, log_std_span: float = 0.0) -> Any:
     return LinearSchedule(value, 0.0, 1.0) if kind == "linear" else value
 
 
+class LateStdLR:
+    """``lr_schedule: std`` under a schedule that starts late (``ppo.log_std_anneal_start``):
+    ``value`` while the log std is learned, then ``value`` times the scheduled std over
+    the std at the schedule's start (the geometric mean over the action dimensions of
+    ``state["anneal_from"]``, read when called, so a resumed run uses its restored
+    origin)."""
+
+    def __init__(self, value: float, cfg: ExperimentConfig, state: dict[str, Any]) -> None:
+        self.value, self.cfg, self.state = value, cfg, state
+
+    def __call__(self, remaining: float) -> float:
+        origin = self.state.get("anneal_from")
+        cfg = self.cfg
+        steps = (1.0 - remaining) * cfg.total_steps
+        s0 = anneal_start_steps(cfg)
+        if origin is None or steps < s0 or cfg.ppo.log_std_final is None:
+            return self.value
+        frac = min(1.0, (steps - s0) / (cfg.total_steps - s0))
+        span = cfg.ppo.log_std_final - float(np.mean(origin))
+        return self.value * math.exp(span * frac)
+
+
+def _learning_rate(cfg: ExperimentConfig, state: dict[str, Any]) -> Any:
+    """The learning rate (schedule) of PPO and A2C from ``cfg.ppo``."""
+    p = cfg.ppo
+    if p.lr_schedule == "std" and p.log_std_anneal_start > 0.0:
+        return LateStdLR(p.learning_rate, cfg, state)
+    return _schedule(p.learning_rate, p.lr_schedule, _log_std_span(p))
+
+
 def _log_std_span(p: PPOConfig) -> float:
     return 0.0 if p.log_std_final is None else p.log_std_final - p.log_std_init
 
@@ -218,7 +248,7 @@ def _on_policy_kwargs(cfg: ExperimentConfig, tb_dir: Path | None) -> dict[str, A
     }
 
 
-def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
+def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None, state: dict[str, Any]) -> Any:
     """A2C from the ``ppo`` section (the settings the two share)."""
     from stable_baselines3 import A2C
 
@@ -226,7 +256,7 @@ def _build_a2c(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
     return A2C(
         _policy(cfg),
         venv,
-        learning_rate=_schedule(p.learning_rate, p.lr_schedule, _log_std_span(p)),
+        learning_rate=_learning_rate(cfg, state),
         n_steps=p.n_steps,
         **_on_policy_kwargs(cfg, tb_dir),
     )
@@ -279,11 +309,18 @@ def _build_off_policy(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> 
     )
 
 
-def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
+def build_model(
+    cfg: ExperimentConfig,
+    venv: Any,
+    tb_dir: Path | None,
+    state: dict[str, Any] | None = None,
+) -> Any:
     """The configured algorithm on ``venv`` (seeded with ``cfg.seed``): PPO or A2C from
-    ``cfg.ppo``, TD3 or SAC from ``cfg.offpolicy``."""
+    ``cfg.ppo``, TD3 or SAC from ``cfg.offpolicy``. ``state``: the run's state, which a
+    late exploration schedule keeps its origin in (``_set_log_std``)."""
+    state = {} if state is None else state
     if cfg.algo == "a2c":
-        return _build_a2c(cfg, venv, tb_dir)
+        return _build_a2c(cfg, venv, tb_dir, state)
     if cfg.algo in OFF_POLICY_ALGOS:
         return _build_off_policy(cfg, venv, tb_dir)
     p = cfg.ppo
@@ -294,7 +331,7 @@ def build_model(cfg: ExperimentConfig, venv: Any, tb_dir: Path | None) -> Any:
         _policy(cfg),
         venv,
         **extra,
-        learning_rate=_schedule(p.learning_rate, p.lr_schedule, _log_std_span(p)),
+        learning_rate=_learning_rate(cfg, state),
         n_steps=p.n_steps,
         batch_size=p.batch_size,
         n_epochs=p.n_epochs,
@@ -638,12 +675,15 @@ def _train_locked(
         )
         if cfg.algo == "ppo" and cfg.ppo.vf_learning_rate is not None:
             model.vf_lr_schedule = _vf_lr_schedule(cfg)
+        if isinstance(model.learning_rate, LateStdLR):  # read this run's state, not a copy
+            model.learning_rate = LateStdLR(cfg.ppo.learning_rate, cfg, state)
+            model._setup_lr_schedule()
         _restore(model, venv, ckpt, cfg.seed, state)
         buffer = ckpt.with_suffix(_BUFFER)
         if hasattr(model, "load_replay_buffer") and buffer.exists():
             model.load_replay_buffer(str(buffer))
     else:
-        model = build_model(cfg, venv, tb_dir)
+        model = build_model(cfg, venv, tb_dir, state)
     callback: Any = _make_callback(cfg, run, log, state, quiet)
     if cfg.algo in ("ppo", "a2c") and cfg.ppo.discount_per_time:
         from agents.time_discount import TimeDiscountCallback

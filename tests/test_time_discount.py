@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import zipfile
 from pathlib import Path
 
@@ -36,6 +37,8 @@ TINY_WALK = {
         "log_std_init": -0.5,
         "log_std_final": -4.0,
         "log_std_anneal_start": 0.5,
+        "lr_schedule": "std",
+        "learning_rate": 1e-3,
     },
     "log": {"eval_every": 256, "checkpoint_every": 256, "tensorboard": False},
     "eval": {"success_fraction": 0.95, "figure": False},
@@ -133,6 +136,16 @@ def test_config_checks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert scheduled_log_std(cfg, 768, np.array([-1.0, -2.0])).tolist() == [-2.5, -3.0]
     assert scheduled_log_std(cfg, 5000, -1.0) == -4.0
 
+    from agents.train import LateStdLR
+
+    state: dict[str, object] = {}
+    lr = LateStdLR(1e-3, cfg, state)
+    assert lr(1.0) == lr(0.5) == lr(0.0) == 1e-3  # the schedule has not started yet
+    state["anneal_from"] = np.array([-1.0, -2.0])  # geometric mean of the stds: e^-1.5
+    assert lr(0.75) == 1e-3
+    assert lr(0.25) == pytest.approx(1e-3 * math.exp((-4.0 + 1.5) * 0.5))
+    assert lr(0.0) == pytest.approx(1e-3 * math.exp(-4.0 + 1.5))
+
     bad = [
         (tmp_path / "a.yaml", tiny_yaml({"ppo.discount_per_time": True}), "discount_per_time"),
         (tmp_path / "b.yaml", tiny_yaml({"ppo.log_std_anneal_start": 0.5}), "anneal_start"),
@@ -165,6 +178,12 @@ def test_training_with_both_resumes_exactly(tmp_path: Path) -> None:
     assert not np.allclose(origin, -0.5)  # it was learned
     expect = origin + (-4.0 - origin) * 0.5
     assert log_std(a / "model.zip") == pytest.approx(expect.tolist(), abs=1e-6)
+    # the step size followed the std down from there (the last update at the end)
+    from stable_baselines3 import PPO
+
+    model = PPO.load(str(a / "model.zip"), device="cpu")
+    lr_end = model.policy.optimizer.param_groups[0]["lr"]
+    assert lr_end == pytest.approx(1e-3 * math.exp(-4.0 - float(np.mean(origin))), rel=1e-6)
 
     # resumed after the schedule started: it must know its origin
     assert main(["train", "--config", str(cfg), "--out", str(c), "--quiet"]) == 0
