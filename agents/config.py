@@ -180,6 +180,11 @@ class PPOConfig:
     bounded_mean: bool = _f(
         False, "The Gaussian's mean is tanh-bounded to [-1, 1] (samples still clipped)."
     )
+    scale_obs: bool = _f(
+        False,
+        "Contextual runs: the nets see beta mapped affinely from env.beta_range to [-1, 1] "
+        "(a features extractor saved with the model).",
+    )
 
 
 @dataclass
@@ -620,6 +625,16 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(
             f"{_where('ppo.vf_learning_rate', source)}: a separate value-net step size is "
             f"for algo: ppo, not {cfg.algo}"
+        )
+    if cfg.ppo.scale_obs and (env.beta_range is None or cfg.walking):
+        raise ConfigError(
+            f"{_where('ppo.scale_obs', source)}: maps env.beta_range onto [-1, 1]; it needs "
+            "a contextual creep_env/CreepingGait-v0 (env.beta_range set)"
+        )
+    if cfg.ppo.scale_obs and cfg.algo not in ("ppo", "a2c"):
+        raise ConfigError(
+            f"{_where('ppo.scale_obs', source)}: is a policy option of algo: ppo and a2c, "
+            f"not {cfg.algo}"
         )
     if cfg.ppo.log_std_final is not None and cfg.ppo.use_sde:
         raise ConfigError(

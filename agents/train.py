@@ -126,12 +126,23 @@ def _policy_kwargs(cfg: ExperimentConfig) -> dict[str, Any]:
 
     act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[cfg.ppo.activation]
     arch = list(cfg.ppo.net_arch)
+    scaled: dict[str, Any] = {}
+    if cfg.ppo.scale_obs:
+        from agents.policies import ScaledObs
+
+        assert cfg.env.beta_range is not None  # checked by the config
+        low, high = cfg.env.beta_range
+        scaled = {
+            "features_extractor_class": ScaledObs,
+            "features_extractor_kwargs": {"low": float(low), "high": float(high)},
+        }
     return {
         "net_arch": {"pi": arch, "vf": arch},
         "activation_fn": act,
         "log_std_init": cfg.ppo.log_std_init,
         "ortho_init": cfg.ppo.ortho_init,
         **({"squash_output": True} if cfg.ppo.squash_output else {}),
+        **scaled,
     }
 
 
