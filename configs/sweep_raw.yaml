@@ -13,7 +13,7 @@ groups:
   - config: configs/ppo_raw.yaml
     grid: {env.beta: [0.90], ppo.log_std_final: [null]}
   # the contextual raw policy over [0.76, 0.98]
-  - config: configs/ppo_raw_contextual.yaml
+  - config: configs/ppo_raw_contextual_first.yaml
     seeds: [0, 1, 2, 3, 4]
   # ablation at beta = 0.9: the other changes removed alone
   - config: configs/ppo_raw.yaml
@@ -22,6 +22,6 @@ groups:
     grid: {env.beta: [0.90], env.kwargs.phase_actions: [clip]}
   # the contextual policy with the std annealed only to exp(-6) (stable, but the kink's
   # offset at that std exceeds 2% of the optimum at the lowest betas)
-  - config: configs/ppo_raw_contextual.yaml
+  - config: configs/ppo_raw_contextual_first.yaml
     grid: {ppo.log_std_final: [-6.0]}
     seeds: [0, 1, 2, 3, 4]

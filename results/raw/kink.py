@@ -1,8 +1,9 @@
 """Why a Gaussian policy stops short of the raw encoding's optimum: the offset of the
 expected reward's maximiser from the kink, against the exploration std.
 
-Run from the repository root: ``.venv/bin/python results/raw/kink.py [RUN_DIR ...]``
-(``results/raw/make.sh`` writes its output to ``results/raw/kink.md``). At beta = 0.9
+Run from the repository root: ``.venv/bin/python results/raw/kink.py [--beta B]
+[RUN_DIR ...]`` (``results/raw/make.sh`` writes its output to ``results/raw/kink.md``,
+and with ``--beta 0.76`` to ``results/raw/kink_076.md``). At beta = 0.9 (or ``B``)
 it takes the oracle's optimal crawl (an analysis of the answer, not an input to any
 agent), encodes it as a raw action ``a*`` (``phase_actions="wrap"``) and evaluates the
 continued margin (``reward="longitudinal_continued"``, the training reward):
@@ -16,7 +17,8 @@ continued margin (``reward="longitudinal_continued"``, the training reward):
   fraction of the optimum: where the mean of a policy of that std settles.
 
 Each ``RUN_DIR`` given is a finished PPO run: its final std (``exp`` of the policy's log
-std, mean over the 7 components) and its deterministic margin / optimum are listed
+std, mean over the 7 components) and its deterministic margin / optimum (the worst over
+its evaluation betas: for a contextual run over [0.76, 0.98], at 0.76) are listed
 beside the prediction for that std.
 """
 
@@ -58,19 +60,20 @@ def run_std(run: Path) -> tuple[float, float]:
     return std, float(ev["ratio_min"])
 
 
-def main(runs: list[Path]) -> None:
+def main(runs: list[Path], beta: float = BETA) -> None:
     env = CreepingGaitVectorEnv(
-        N, beta=BETA, encoding="raw", reward="longitudinal_continued", phase_actions="wrap"
+        N, beta=beta, encoding="raw", reward="longitudinal_continued", phase_actions="wrap"
     )
-    best = optimise_sequence("1423", BETA)
+    best = optimise_sequence("1423", beta)
     assert best.gait is not None and best.margin is not None
     opt = best.margin
     a_star = env.encoding.encode(best.gait).astype(np.float64)
     u = np.zeros_like(a_star)
     u[1:3] = 1.0  # phases of legs 3 and 4 (components 2 and 3 of the action)
 
-    print(f"# The kink of the raw optimum (beta = {BETA}, optimum {opt:.4f} strides)\n")
-    print("`.venv/bin/python results/raw/kink.py RUNS` (docstring: the method).\n")
+    print(f"# The kink of the raw optimum (beta = {beta}, optimum {opt:.4f} strides)\n")
+    flag = "" if beta == BETA else f"--beta {beta} "
+    print(f"`.venv/bin/python results/raw/kink.py {flag}RUNS` (docstring: the method).\n")
     print("Slope of the continued margin along `u` (legs 3 and 4 moved together):\n")
     print("| shift (cycles) | margin / optimum |\n|---|---|")
     for s in (-0.01, -0.001, 0.0, 0.001, 0.01):
@@ -105,4 +108,8 @@ def main(runs: list[Path]) -> None:
 
 
 if __name__ == "__main__":
-    main([Path(p) for p in sys.argv[1:]])
+    args = sys.argv[1:]
+    b = BETA
+    if args[:1] == ["--beta"]:
+        b, args = float(args[1]), args[2:]
+    main([Path(p) for p in args], b)
