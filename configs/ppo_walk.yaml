@@ -1,6 +1,10 @@
 # PPO on creep_env/CreepingGaitWalk-v0 (walking step by step, docs/walk.md): the agent
 # lifts and places each foot as the machine walks; evaluation by agents.walk.
 #   creep train --config configs/ppo_walk.yaml --seed 0 --set env.beta=0.95
+# configs/ppo_walk_baseline.yaml with two generic changes (results/walk/README.md): a
+# discount per unit of time instead of per decision, and an exploration std that is
+# learned for the first half of the run and then annealed, with the step size following
+# it down.
 name: ppo_walk
 algo: ppo
 seed: 0
@@ -16,11 +20,15 @@ ppo:
   batch_size: 1024
   n_epochs: 5
   learning_rate: 3.0e-4
-  gamma: 0.99          # below 1: a later fall costs less, which is the first signal PPO gets
+  lr_schedule: std     # constant while the std is learned, then proportional to it
+  gamma: 0.98          # per time unit (discount_per_time), ~0.99 per decision at 2 decisions per time unit
+  discount_per_time: true   # gamma ** dt between decisions dt apart (semi-Markov)
   gae_lambda: 0.95
   ent_coef: 0.0
   clip_range: 0.2
   log_std_init: -0.5
+  log_std_final: -6.0       # std exp(-6) = 0.0025 at the end
+  log_std_anneal_start: 0.5 # learned for the first half, annealed from there
   net_arch: [64, 64]
 log:
   eval_every: 100_000

@@ -15,13 +15,29 @@ for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1" "0.85 2" "0.95 2" "0.85 3" "0.95
   # one run at a time; its CPU seconds (user time) go to runs/walk/$tag.time
   [ -f runs/walk/$tag/evaluation.json ] || \
     /usr/bin/time -f %U -o runs/walk/$tag.time nice -n 15 .venv/bin/creep train \
-      --config configs/ppo_walk.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
+      --config configs/ppo_walk_baseline.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
 done
 [ -f runs/walk/anneal_b95_s0/evaluation.json ] || \
   /usr/bin/time -f %U -o runs/walk/anneal_b95_s0.time nice -n 15 .venv/bin/creep train \
-    --config configs/ppo_walk.yaml --seed 0 --set env.beta=0.95 --set ppo.log_std_final=-6 \
+    --config configs/ppo_walk_baseline.yaml --seed 0 --set env.beta=0.95 --set ppo.log_std_final=-6 \
     --set name=ppo_walk_anneal --out runs/walk/anneal_b95_s0 --quiet
 $P results/walk/plot.py runs/walk/b*
+# the working configuration, configs/ppo_walk.yaml: 10 seeds at each beta, the done-when
+# rerun with the unused seed 10, and the ablation without the step size following the std
+mkdir -p runs/walk_tuned
+for spec in "0.85 0" "0.95 0" "0.85 1" "0.95 1" "0.85 2" "0.95 2" "0.85 3" "0.95 3" "0.85 4" \
+    "0.95 4" "0.85 5" "0.95 5" "0.85 6" "0.95 6" "0.85 7" "0.95 7" "0.85 8" "0.95 8" "0.85 9" \
+    "0.95 9" "0.95 10" "0.85 10" "nolr 0.85 2" "nolr 0.95 2"; do
+  set -- $spec
+  extra=""; pre=""
+  if [ "$1" = nolr ]; then extra="--set ppo.lr_schedule=constant"; pre=nolr_; shift; fi
+  tag=${pre}b${1#0.}_s$2
+  [ -f runs/walk_tuned/$tag/evaluation.json ] || \
+    /usr/bin/time -f %U -o runs/walk_tuned/$tag.time nice -n 15 .venv/bin/creep train \
+      --config configs/ppo_walk.yaml --seed $2 --set env.beta=$1 $extra \
+      --out runs/walk_tuned/$tag --quiet
+done
+$P results/walk/plot.py --out results/walk/tuned runs/walk_tuned/b*
 $P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.json
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video

@@ -7,6 +7,11 @@ from when it trains), and the scripted Eq. 78 crawl (the optimum, ``a = (1, 1)``
 its own start) with the same noise: mean return, share of falls, median, over
 ``--episodes`` episodes each.
 
+With ``--std S0 S1`` the noise is ``scale`` times that fixed std (stance fraction,
+landing spot) instead of each policy's own, so that policies whose std was annealed
+are compared under the exploration noise they were learned with (``--scales`` picks
+the scales).
+
 Run: ``python results/walk/noise.py runs/walk/b95_s0 [...] > results/walk/noise.json``.
 """
 
@@ -47,7 +52,9 @@ def _episodes(env: CreepingGaitWalkEnv, act: Any, options: Any, n: int) -> list[
     return out
 
 
-def one_run(run: Path, episodes: int) -> dict[str, Any]:
+def one_run(
+    run: Path, episodes: int, fixed_std: Any = None, scales: Any = SCALES
+) -> dict[str, Any]:
     """The noise table of one run folder and of Eq. 78 at its beta."""
     import torch
     from stable_baselines3 import PPO
@@ -58,6 +65,8 @@ def one_run(run: Path, episodes: int) -> dict[str, Any]:
     env = CreepingGaitWalkEnv(**kw)
     model = PPO.load(str(run / "model.zip"), device="cpu")
     std = np.exp(model.policy.log_std.detach().numpy().astype(np.float64))
+    if fixed_std is not None:
+        std = np.asarray(fixed_std, dtype=np.float64)
     rng = np.random.default_rng(0)
     centre = {
         "positions": [0.5 * (lo + hi) for lo, hi in zip(env.task.lo, env.task.hi, strict=True)]
@@ -66,7 +75,7 @@ def one_run(run: Path, episodes: int) -> dict[str, Any]:
     assert period is not None
     ctl = GaitController(eq78_gait(1 - env.task.swing / period), env.task, period)
     out: dict[str, Any] = {"run": run.name, "beta": kw["beta"], "action_std": std.tolist()}
-    for scale in SCALES:
+    for scale in scales:
 
         def ppo(obs: Any, s: float = scale) -> Any:
             a = model.predict(obs, deterministic=True)[0]
@@ -84,8 +93,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("runs", nargs="+")
     parser.add_argument("--episodes", type=int, default=400)
+    parser.add_argument("--std", type=float, nargs=2, default=None, help="a fixed action std")
+    parser.add_argument("--scales", type=float, nargs="+", default=list(SCALES))
     args = parser.parse_args()
-    rows = [one_run(Path(r), args.episodes) for r in args.runs if (Path(r) / "model.zip").exists()]
+    rows = [
+        one_run(Path(r), args.episodes, args.std, args.scales)
+        for r in args.runs
+        if (Path(r) / "model.zip").exists()
+    ]
     print(json.dumps(rows, indent=1))
 
 

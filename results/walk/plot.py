@@ -1,22 +1,28 @@
 """Figures and the summary table of the walking experiment (results/walk/README.md).
 
-Reads run folders written by ``creep train --config configs/ppo_walk.yaml`` and writes into
-``results/walk/``: ``summary.json`` (every run: seed, beta, evaluation), ``curves.png``
-(the deterministic policy's return from the evaluation start against env steps, the
-optimum dashed), ``gaits.png`` (the learned steady cycle of every run as a gait diagram
-next to Eq. 78's at its longest stroke), ``runs.md`` (the table of runs) and
-``curves/*.csv`` (copies of the curves).
+Reads run folders written by ``creep train --config configs/ppo_walk.yaml`` (or
+``ppo_walk_baseline.yaml``) and writes into ``OUT`` (default ``results/walk/``):
+``summary.json`` (every run: seed, beta, evaluation, CPU seconds from ``RUN.time``
+beside the folder), ``curves.png`` (the deterministic policy's return from the
+evaluation start against env steps, one panel per beta, the optimum dashed),
+``gaits.png`` (the learned steady cycle of every run as a gait diagram next to Eq. 78's
+at its longest stroke), ``runs.md`` (the table of runs) and ``curves/*.csv`` (copies of
+the curves).
 
-Run: ``python results/walk/plot.py runs/walk/*``.
+Run: ``python results/walk/plot.py [--out OUT] runs/walk/*``.
 """
 
 from __future__ import annotations
 
+import argparse
 import csv
+import io
 import json
+import math
 import shutil
-import sys
+import zipfile
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -43,7 +49,21 @@ def _bars(ax: plt.Axes, gait: GaitFormula, title: str) -> None:
     ax.set_xlabel("phase (cycles)", size=8)
 
 
-def main(runs: list[str]) -> None:
+def checkpoint_stds(run: Path) -> list[dict[str, Any]]:
+    """The policy's action std at each checkpoint of a run (``checkpoints/step_N.zip``)."""
+    import torch
+
+    out = []
+    for z in sorted(run.glob("checkpoints/step_*.zip"), key=lambda p: int(p.stem[5:])):
+        with zipfile.ZipFile(z) as f:
+            state = torch.load(io.BytesIO(f.read("policy.pth")), weights_only=False)
+        std = [round(math.exp(float(x)), 4) for x in state["log_std"]]
+        out.append({"steps": int(z.stem[5:]), "std": std})
+    return out
+
+
+def main(runs: list[str], out: Path = HERE) -> None:
+    out.mkdir(parents=True, exist_ok=True)
     rows = []
     for run in sorted(runs):
         path = Path(run)
@@ -54,9 +74,17 @@ def main(runs: list[str]) -> None:
         curve = list(csv.DictReader((path / "progress.csv").open(encoding="utf-8")))
         log = path.parent / f"{path.name}.time"  # /usr/bin/time -f %U of the run, if any
         cpu = float(log.read_text().split()[-1]) if log.exists() else None
-        rows.append({"run": path.name, "evaluation": ev, "curve": curve, "cpu_seconds": cpu})
-        (HERE / "curves").mkdir(exist_ok=True)
-        shutil.copy(path / "progress.csv", HERE / "curves" / f"{path.name}.csv")
+        rows.append(
+            {
+                "run": path.name,
+                "evaluation": ev,
+                "curve": curve,
+                "cpu_seconds": cpu,
+                "stds": checkpoint_stds(path),
+            }
+        )
+        (out / "curves").mkdir(exist_ok=True)
+        shutil.copy(path / "progress.csv", out / "curves" / f"{path.name}.csv")
     summary = [
         {
             "run": r["run"],
@@ -78,67 +106,80 @@ def main(runs: list[str]) -> None:
                 "fell": sum(e["fell"] for e in r["evaluation"]["episodes"][1:]),
                 "episodes": len(r["evaluation"]["episodes"]) - 1,
             },
+            "std_at_checkpoints": r["stds"],
         }
         for r in rows
     ]
-    (HERE / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for r in rows:
-        c = r["curve"]
-        steps = [int(x["env_steps"]) for x in c]
-        ax.plot(steps, [float(x["margin_mean"]) for x in c], label=f"{r['run']} (deterministic)")
-        opt = r["evaluation"]["optimum"]
-        ax.axhline(opt, ls="--", lw=0.8, color="k")
-    ax.set_xlabel("env steps (decisions)")
-    ax.set_ylabel("return = window minimum margin")
-    ax.set_ylim(-1.05, 0.55)
-    ax.legend(fontsize=7)
-    ax.set_title("PPO on CreepingGaitWalk-v0 (centre start); dashed: optimum (3 beta - 1)/4")
-    fig.tight_layout()
-    fig.savefig(HERE / "curves.png", dpi=90)
-    plt.close(fig)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
     betas = sorted({r["evaluation"]["beta"] for r in rows})
+    fig, axs = plt.subplots(1, len(betas), figsize=(7 * len(betas), 4.5), squeeze=False)
+    for ax, beta in zip(axs[0], betas, strict=True):
+        for r in rows:
+            if r["evaluation"]["beta"] != beta:
+                continue
+            c = r["curve"]
+            steps = [int(x["env_steps"]) for x in c]
+            ax.plot(steps, [float(x["margin_mean"]) for x in c], lw=1, label=r["run"])
+            ax.axhline(r["evaluation"]["optimum"], ls="--", lw=0.8, color="k")
+        ax.set_xlabel("env steps (decisions)")
+        ax.set_ylabel("return = window minimum margin")
+        ax.set_ylim(-1.05, 0.55)
+        ax.legend(fontsize=6, ncol=2)
+        ax.set_title(f"beta {beta}: deterministic policy, centre start; dashed: optimum")
+    fig.tight_layout()
+    fig.savefig(out / "curves.png", dpi=90)
+    plt.close(fig)
     learned = [r for r in rows if r["evaluation"]["episodes"][0]["gait"]]
-    ncol = max(1, len(learned)) + len(betas)
-    fig, axes = plt.subplots(1, ncol, figsize=(2.6 * ncol, 2.6), squeeze=False)
+    panels = len(betas) + len(learned)
+    ncol = min(6, panels)
+    nrow = math.ceil(panels / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(2.6 * ncol, 2.6 * nrow), squeeze=False)
+    flat = [a for row in axes for a in row]
     k = 0
     for beta in betas:
         best = walk_optimum(beta, LegGeometry.default(4))
         assert best is not None
         gait = eq78_gait(1 - (1 - beta) / best[1])
-        _bars(axes[0][k], gait, f"Eq. 78, beta={beta}: T={best[1]:.2f}, {best[0]:+.4f}")
+        _bars(flat[k], gait, f"Eq. 78, beta={beta}: T={best[1]:.2f}, {best[0]:+.4f}")
         k += 1
     for r in learned:
         e = r["evaluation"]["episodes"][0]
         g = e["gait"]
         gait = GaitFormula(g["beta"], g["gamma"], g["delta"], g["phi"])
         _bars(
-            axes[0][k],
-            gait,
-            f"{r['run']}: {e['sequence']}, T={e['period']:.2f}, {e['return']:+.4f}",
+            flat[k], gait, f"{r['run']}: {e['sequence']}, T={e['period']:.2f}, {e['return']:+.4f}"
         )
         k += 1
+    for a in flat[k:]:
+        a.axis("off")
     fig.tight_layout()
-    fig.savefig(HERE / "gaits.png", dpi=90)
+    fig.savefig(out / "gaits.png", dpi=90)
     plt.close(fig)
     lines = [
-        "| run | beta | seed | steps | minutes | CPU minutes | centre start: sequence, periodic "
-        "| return | ratio | success | random starts: periodic 1423 / fell (of 16) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| run | beta | seed | steps | minutes | CPU seconds | centre start: sequence, periodic "
+        "| phases of legs 1-4 | return | ratio | success "
+        "| random starts: periodic 1423 / fell (of 16) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    for s in summary:
+    for s, r in zip(summary, rows, strict=True):
         c, rs = s["center"], s["random_starts"]
+        gait = r["evaluation"]["episodes"][0]["gait"]
+        phases = ", ".join(f"{p:.3f}" for p in gait["phi"]) if gait else "-"
         lines.append(
             f"| {s['run']} | {s['beta']} | {s['seed']} | {s['steps']:,} | {s['seconds'] / 60:.0f} "
-            f"| {'' if s['cpu_seconds'] is None else round(s['cpu_seconds'] / 60)} "
+            f"| {'' if s['cpu_seconds'] is None else round(s['cpu_seconds'])} "
             f"| {c['sequence']}, {'periodic' if c['periodic'] else 'not periodic'} "
-            f"| {c['return']:+.4f} | {s['ratio_min']:.3f} | {'yes' if s['success'] else 'no'} "
-            f"| {rs['periodic_1423']} / {rs['fell']} |"
+            f"| {phases} | {c['return']:+.4f} | {s['ratio_min']:.3f} "
+            f"| {'yes' if s['success'] else 'no'} | {rs['periodic_1423']} / {rs['fell']} |"
         )
-    (HERE / "runs.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    (out / "runs.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     for s in summary:
         print(json.dumps({k: s[k] for k in ("run", "sequences", "ratio_min", "success")}))
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("runs", nargs="+", help="run folders")
+    parser.add_argument("--out", type=Path, default=HERE, help="output folder")
+    args = parser.parse_args()
+    main(args.runs, args.out)
