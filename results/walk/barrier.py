@@ -70,7 +70,14 @@ def main() -> None:
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--points", type=int, default=101)
     args = parser.parse_args()
-    print(json.dumps([path(r, args.points) for r in args.runs], indent=1))
+    runs = [r for r in args.runs if (r / "evaluation.json").exists()]  # finished runs
+    out = [path(r, args.points) for r in runs if _gait(r) is not None]
+    print(json.dumps(out, indent=1))
+
+
+def _gait(run: Path) -> Any:
+    """The centre-start episode's steady cycle (None for a fall)."""
+    return json.loads((run / "evaluation.json").read_text(encoding="utf-8"))["episodes"][0]["gait"]
 
 
 if __name__ == "__main__":

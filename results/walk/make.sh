@@ -37,7 +37,11 @@ for spec in "0.85 0" "0.95 0" "0.85 1" "0.95 1" "0.85 2" "0.95 2" "0.85 3" "0.95
       --config configs/ppo_walk.yaml --seed $2 --set env.beta=$1 $extra \
       --out runs/walk_tuned/$tag --quiet
 done
-$P results/walk/plot.py --out results/walk/tuned runs/walk_tuned/b*
+$P results/walk/plot.py --out results/walk/tuned runs/walk_tuned/b* runs/walk_tuned/nolr_*
+$P results/walk/barrier.py runs/walk_tuned/b* > results/walk/tuned/barrier.json
+$P results/walk/noise.py runs/walk_tuned/b85_s0 runs/walk_tuned/b85_s1 runs/walk_tuned/b85_s4 \
+  runs/walk_tuned/b95_s0 runs/walk_tuned/b95_s2 --std 0.3 0.35 --scales 0.5 1 --episodes 200 \
+  > results/walk/tuned/noise.json
 $P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.json
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video

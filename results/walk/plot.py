@@ -114,12 +114,13 @@ def main(runs: list[str], out: Path = HERE) -> None:
     betas = sorted({r["evaluation"]["beta"] for r in rows})
     fig, axs = plt.subplots(1, len(betas), figsize=(7 * len(betas), 4.5), squeeze=False)
     for ax, beta in zip(axs[0], betas, strict=True):
-        for r in rows:
-            if r["evaluation"]["beta"] != beta:
-                continue
+        panel = [r for r in rows if r["evaluation"]["beta"] == beta]
+        for i, r in enumerate(panel):
             c = r["curve"]
             steps = [int(x["env_steps"]) for x in c]
-            ax.plot(steps, [float(x["margin_mean"]) for x in c], lw=1, label=r["run"])
+            style = "-" if i < 10 else "--"  # the colour cycle has 10 colours
+            margins = [float(x["margin_mean"]) for x in c]
+            ax.plot(steps, margins, lw=1, ls=style, label=r["run"])
             ax.axhline(r["evaluation"]["optimum"], ls="--", lw=0.8, color="k")
         ax.set_xlabel("env steps (decisions)")
         ax.set_ylabel("return = window minimum margin")
