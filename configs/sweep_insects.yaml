@@ -13,7 +13,7 @@ groups:
   - config: configs/oracle.yaml
     set: {name: oracle_hexapod, env.n_legs: 6, env.beta: null, env.beta_range: [0.8433333333333334, 0.98]}
   # fixed-beta PPO, ordered encoding (the tuned quadruped settings, 983,040 env steps)
-  - config: configs/ppo_hexapod.yaml
+  - config: configs/ppo_hexapod_baseline.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
     seeds: [0, 1, 2]
   # search baselines, same environment and budget
@@ -35,7 +35,7 @@ groups:
   # octopod (8 legs, LegGeometry.default(8)): the oracle and PPO at beta = 0.9
   - config: configs/oracle.yaml
     set: {name: oracle_octopod, env.n_legs: 8}
-  - config: configs/ppo_hexapod.yaml
+  - config: configs/ppo_hexapod_baseline.yaml
     set: {name: ppo_octopod, env.n_legs: 8}
     seeds: [0, 1]
   # raw encoding

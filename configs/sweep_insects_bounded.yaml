@@ -11,7 +11,7 @@ groups:
   - config: configs/ppo_hexapod_bounded.yaml
     grid: {env.beta: [0.88]}
     seeds: [23]
-  - config: configs/ppo_hexapod.yaml
+  - config: configs/ppo_hexapod_baseline.yaml
     grid: {env.beta: [0.88]}
     seeds: [23]
   - config: configs/oracle.yaml

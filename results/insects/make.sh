@@ -2,9 +2,9 @@
 # Regenerates results/insects/ (run from the repository root, after `make test` or
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
 # octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweeps
-# (runs/insects/ and runs/insects_bounded/, gitignored; finished runs are skipped, so
-# this resumes), the census of the representation, comparisons and gait figures, all
-# pasted into README.md.
+# (runs/insects/, runs/insects_bounded/ and runs/insects_annealed/, gitignored; finished
+# runs are skipped, so this resumes), the census of the representation, comparisons,
+# per-seed tables and gait figures, all pasted into README.md.
 set -e
 C=.venv/bin/creep
 I=runs/insects
@@ -40,4 +40,18 @@ $C compare $J/ppo_octopod_bounded $J/oracle_octopod --out $R/octopod_bounded > /
 $C evaluate $J/ppo_hexapod_bounded/beta=0.88/seed_23 --out $R/gait_hexapod_bounded > /dev/null
 $C evaluate $J/ppo_hexapod_bounded_tight/beta=0.9/seed_0 --out $R/gait_hexapod_tight > /dev/null
 .venv/bin/python $R/basin.py $J/ppo_hexapod_bounded/*/seed_* > $R/basin.md
+# third round (configs/ppo_hexapod.yaml: annealed exploration std, 256-env one-step
+# rollouts): ten seeds per beta and the done-when check
+K=runs/insects_annealed
+$C sweep configs/sweep_insects_annealed.yaml --max-parallel 1
+$C compare $K/ppo_hexapod_annealed/beta=0.85 $K/ppo_hexapod_annealed/beta=0.9 \
+  $K/ppo_hexapod_annealed/beta=0.95 \
+  $K/oracle_hexapod/beta=0.85 $K/oracle_hexapod/beta=0.9 $K/oracle_hexapod/beta=0.95 \
+  --out $R/hexapod_annealed > /dev/null
+$C compare $K/ppo_hexapod_annealed/beta=0.87 $K/oracle_hexapod/beta=0.87 \
+  --out $R/done_when_annealed > /dev/null
+$C evaluate $K/ppo_hexapod_annealed/beta=0.87/seed_31 --out $R/gait_hexapod_annealed > /dev/null
+.venv/bin/python $R/seeds.py $K/ppo_hexapod_annealed/beta=0.85/seed_* \
+  $K/ppo_hexapod_annealed/beta=0.9/seed_* $K/ppo_hexapod_annealed/beta=0.95/seed_* \
+  > $R/seeds_annealed.md
 .venv/bin/python $R/paste.py
