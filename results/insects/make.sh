@@ -54,4 +54,8 @@ $C evaluate $K/ppo_hexapod_annealed/beta=0.87/seed_31 --out $R/gait_hexapod_anne
 .venv/bin/python $R/seeds.py $K/ppo_hexapod_annealed/beta=0.85/seed_* \
   $K/ppo_hexapod_annealed/beta=0.9/seed_* $K/ppo_hexapod_annealed/beta=0.95/seed_* \
   > $R/seeds_annealed.md
+$C compare $K/ppo_hexapod_annealed_contextual $K/oracle_hexapod_contextual \
+  --out $R/hexapod_annealed_contextual > /dev/null
+$C compare $K/ppo_octopod_annealed $K/oracle_octopod --out $R/octopod_annealed > /dev/null
+$C compare $K/ppo_hexapod_annealed_tight $K/oracle_hexapod_tight --out $R/hexapod_annealed_tight > /dev/null
 .venv/bin/python $R/paste.py
