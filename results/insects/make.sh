@@ -59,3 +59,17 @@ $C compare $K/ppo_hexapod_annealed_contextual $K/oracle_hexapod_contextual \
 $C compare $K/ppo_octopod_annealed $K/oracle_octopod --out $R/octopod_annealed > /dev/null
 $C compare $K/ppo_hexapod_annealed_tight $K/oracle_hexapod_tight --out $R/hexapod_annealed_tight > /dev/null
 .venv/bin/python $R/paste.py
+# after the third round: is the anneal's start the lever at beta = 0.85? (README, "Is the
+# anneal's start the lever")
+A=runs/insects_anneal_start
+for spec in "t2 0.2 0 1 2 3 4 5 6 7 8 9" "t3 0.3 4 5 8"; do
+  set -- $spec
+  tag=$1; frac=$2; shift 2
+  for s in "$@"; do
+    [ -f $A/ppo_hexapod_$tag/seed_$s/evaluation.json ] || nice -n 10 $C train \
+      --config configs/ppo_hexapod.yaml --seed $s --set env.beta=0.85 \
+      --set ppo.log_std_anneal_start=$frac --set name=ppo_hexapod_$tag \
+      --out $A/ppo_hexapod_$tag/seed_$s --quiet
+  done
+done
+$C compare $A/ppo_hexapod_t2 $A/ppo_hexapod_t3 --out $R/anneal_start > /dev/null
