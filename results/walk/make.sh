@@ -45,3 +45,17 @@ $P results/walk/noise.py runs/walk_tuned/b85_s0 runs/walk_tuned/b85_s1 runs/walk
 $P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.json
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video
+# a third configuration, tried at the end of a session (README, "A lower starting std"):
+# configs/ppo_walk.yaml with the std started at exp(-1) instead of exp(-0.5)
+mkdir -p runs/walk_lowstd
+for b in 0.85 0.95; do
+  for s in 0 1 2 3 4 5 6 7 8 9 11; do
+    tag=b${b#0.}_s$s
+    [ -f runs/walk_lowstd/$tag/evaluation.json ] || \
+      /usr/bin/time -f %U -o runs/walk_lowstd/$tag.time nice -n 15 .venv/bin/creep train \
+        --config configs/ppo_walk.yaml --seed $s --set env.beta=$b \
+        --set ppo.log_std_init=-1.0 --set name=ppo_walk_lowstd \
+        --out runs/walk_lowstd/$tag --quiet
+  done
+done
+$P results/walk/plot.py --out results/walk/lowstd runs/walk_lowstd/b*
