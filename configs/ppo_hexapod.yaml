@@ -1,26 +1,26 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
 # ordered encoding: the configuration that finds the oracle's best, the wave gait 164253,
-# at >= 99% of its optimum (results/insects/README.md, third round). It is
-# ppo_hexapod_bounded.yaml (free sort keys, tanh-bounded mean) with a late exploration
-# schedule: the std is learned for the first 10% of the steps, then annealed from its
-# learned value to exp(-6) (ppo.log_std_anneal_start, ppo.log_std_final; the step size
-# follows the std: lr_schedule std), and one-step rollouts of 256 envs in one minibatch
-# (as ppo_raw.yaml). None of it is computed from the answer. The first round's settings
-# are ppo_hexapod_baseline.yaml.
+# at >= 99% of its optimum (results/insects/README.md, "Fifth round"). It is
+# ppo_hexapod_annealed.yaml (the third round: free sort keys, a tanh-bounded mean, the
+# std learned for the first 10% of the steps and then annealed from its learned value to
+# exp(-6) with the step size following it, one-step rollouts in one minibatch) with
+# rollouts of 512 envs instead of 256: half as many updates, each on twice the draws.
+# None of it is computed from the answer. The first round's settings are
+# ppo_hexapod_baseline.yaml.
 #   creep train --config configs/ppo_hexapod.yaml --seed 0 --set env.beta=0.85
-name: ppo_hexapod_annealed
+name: ppo_hexapod_512
 algo: ppo
 seed: 0
-total_steps: 983_040         # 3840 rollouts of 256 envs x 1 step (the issue's budget: 1M)
+total_steps: 983_040         # 1920 rollouts of 512 envs x 1 step (the issue's budget: 1M)
 env:
   beta: 0.9
   n_legs: 6
   encoding: ordered
   kwargs: {key_actions: free}  # only the keys' order matters; no ties at a face
 ppo:
-  n_envs: 256
-  n_steps: 1                 # one-step episodes: a rollout is 256 independent draws
-  batch_size: 256            # one minibatch per epoch
+  n_envs: 512                # third round (ppo_hexapod_annealed.yaml): 256
+  n_steps: 1                 # one-step episodes: a rollout is 512 independent draws
+  batch_size: 512            # one minibatch per epoch
   n_epochs: 10
   learning_rate: 3.0e-3
   lr_schedule: std           # constant while the std is learned, then proportional to it

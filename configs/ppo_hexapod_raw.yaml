@@ -1,5 +1,5 @@
 # Fixed-beta PPO on the hexapod, raw encoding (the gait formula: phases and placements),
-# the settings and budget of ppo_hexapod.yaml (on the quadruped this encoding fails:
+# the settings and budget of ppo_hexapod_baseline.yaml (on the quadruped this encoding fails:
 # results/README.md). results/insects/README.md says what PPO finds.
 #   creep train --config configs/ppo_hexapod_raw.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_raw

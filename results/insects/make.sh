@@ -2,9 +2,10 @@
 # Regenerates results/insects/ (run from the repository root, after `make test` or
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
 # octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweeps
-# (runs/insects/, runs/insects_bounded/ and runs/insects_annealed/, gitignored; finished
-# runs are skipped, so this resumes), the census of the representation, comparisons,
-# per-seed tables and gait figures, all pasted into README.md.
+# (runs/insects/, runs/insects_bounded/, runs/insects_annealed/, runs/insects_fourth/ and
+# runs/insects_fifth/, gitignored; finished runs are skipped, so this resumes), the
+# census of the representation, comparisons, per-seed tables and gait figures, all
+# pasted into README.md.
 set -e
 C=.venv/bin/creep
 I=runs/insects
@@ -40,7 +41,7 @@ $C compare $J/ppo_octopod_bounded $J/oracle_octopod --out $R/octopod_bounded > /
 $C evaluate $J/ppo_hexapod_bounded/beta=0.88/seed_23 --out $R/gait_hexapod_bounded > /dev/null
 $C evaluate $J/ppo_hexapod_bounded_tight/beta=0.9/seed_0 --out $R/gait_hexapod_tight > /dev/null
 .venv/bin/python $R/basin.py $J/ppo_hexapod_bounded/*/seed_* > $R/basin.md
-# third round (configs/ppo_hexapod.yaml: annealed exploration std, 256-env one-step
+# third round (configs/ppo_hexapod_annealed.yaml: annealed exploration std, 256-env one-step
 # rollouts): ten seeds per beta and the done-when check
 K=runs/insects_annealed
 $C sweep configs/sweep_insects_annealed.yaml --max-parallel 1
@@ -58,7 +59,6 @@ $C compare $K/ppo_hexapod_annealed_contextual $K/oracle_hexapod_contextual \
   --out $R/hexapod_annealed_contextual > /dev/null
 $C compare $K/ppo_octopod_annealed $K/oracle_octopod --out $R/octopod_annealed > /dev/null
 $C compare $K/ppo_hexapod_annealed_tight $K/oracle_hexapod_tight --out $R/hexapod_annealed_tight > /dev/null
-.venv/bin/python $R/paste.py
 # after the third round: is the anneal's start the lever at beta = 0.85? (README, "Is the
 # anneal's start the lever")
 A=runs/insects_anneal_start
@@ -67,9 +67,40 @@ for spec in "t2 0.2 0 1 2 3 4 5 6 7 8 9" "t3 0.3 4 5 8"; do
   tag=$1; frac=$2; shift 2
   for s in "$@"; do
     [ -f $A/ppo_hexapod_$tag/seed_$s/evaluation.json ] || nice -n 10 $C train \
-      --config configs/ppo_hexapod.yaml --seed $s --set env.beta=0.85 \
+      --config configs/ppo_hexapod_annealed.yaml --seed $s --set env.beta=0.85 \
       --set ppo.log_std_anneal_start=$frac --set name=ppo_hexapod_$tag \
       --out $A/ppo_hexapod_$tag/seed_$s --quiet
   done
 done
 $C compare $A/ppo_hexapod_t2 $A/ppo_hexapod_t3 --out $R/anneal_start > /dev/null
+# fourth round, a negative result (configs/ppo_hexapod_annealed.yaml with step size 1e-3; README,
+# "Fourth round"): ten seeds at beta 0.85 and 0.9, one at 0.95
+F=runs/insects_fourth
+$C sweep configs/sweep_insects_fourth.yaml --max-parallel 1
+$C compare $F/ppo_hexapod_lr1e3/beta=0.85 $F/ppo_hexapod_lr1e3/beta=0.9 \
+  $F/ppo_hexapod_lr1e3/beta=0.95 \
+  $F/oracle_hexapod/beta=0.85 $F/oracle_hexapod/beta=0.9 $F/oracle_hexapod/beta=0.95 \
+  --out $R/hexapod_fourth > /dev/null
+.venv/bin/python $R/seeds.py $F/ppo_hexapod_lr1e3/beta=0.85/seed_* \
+  $F/ppo_hexapod_lr1e3/beta=0.9/seed_* $F/ppo_hexapod_lr1e3/beta=0.95/seed_* \
+  > $R/seeds_fourth.md
+# fifth round (configs/ppo_hexapod.yaml: the third round's with 512-env rollouts; README,
+# "Fifth round"): ten seeds per beta, the done-when check (seed 37, beta 0.91) and one
+# seed each contextual, octopod and tight body
+V=runs/insects_fifth
+$C sweep configs/sweep_insects_fifth.yaml --max-parallel 1
+$C compare $V/ppo_hexapod_512/beta=0.85 $V/ppo_hexapod_512/beta=0.9 \
+  $V/ppo_hexapod_512/beta=0.95 \
+  $V/oracle_hexapod/beta=0.85 $V/oracle_hexapod/beta=0.9 $V/oracle_hexapod/beta=0.95 \
+  --out $R/hexapod_fifth > /dev/null
+$C compare $V/ppo_hexapod_512/beta=0.91 $V/oracle_hexapod/beta=0.91 \
+  --out $R/done_when_fifth > /dev/null
+$C evaluate $V/ppo_hexapod_512/beta=0.91/seed_37 --out $R/gait_hexapod_fifth > /dev/null
+.venv/bin/python $R/seeds.py $V/ppo_hexapod_512/beta=0.85/seed_* \
+  $V/ppo_hexapod_512/beta=0.9/seed_* $V/ppo_hexapod_512/beta=0.95/seed_* \
+  > $R/seeds_fifth.md
+$C compare $V/ppo_hexapod_512_contextual $V/oracle_hexapod_contextual \
+  --out $R/hexapod_fifth_contextual > /dev/null
+$C compare $V/ppo_octopod_512 $V/oracle_octopod --out $R/octopod_fifth > /dev/null
+$C compare $V/ppo_hexapod_512_tight $V/oracle_hexapod_tight --out $R/hexapod_fifth_tight > /dev/null
+.venv/bin/python $R/paste.py
