@@ -1,7 +1,7 @@
 """A video of a walking policy through Gymnasium's ``RecordVideo``, and a strip of frames.
 
 ``python results/walk/video.py RUN [--out DIR]``: the deterministic policy of
-``RUN/model.zip`` (``creep train --config configs/ppo_walk.yaml``) from the centre start,
+``RUN/model.zip`` (``creep train --config configs/ppo_walk*.yaml``) from the centre start,
 one episode, recorded as ``DIR/<run>-episode-0.mp4`` (``results/walk/make.sh`` writes
 them to ``results/walk/video/``, tens of KB each) and six frames of it as
 ``results/walk/frames_<run>.png``. ``RUN`` may also be ``eq78``: the scripted Eq. 78
