@@ -41,24 +41,31 @@ $C compare $J/ppo_octopod_bounded $J/oracle_octopod --out $R/octopod_bounded > /
 $C evaluate $J/ppo_hexapod_bounded/beta=0.88/seed_23 --out $R/gait_hexapod_bounded > /dev/null
 $C evaluate $J/ppo_hexapod_bounded_tight/beta=0.9/seed_0 --out $R/gait_hexapod_tight > /dev/null
 .venv/bin/python $R/basin.py $J/ppo_hexapod_bounded/*/seed_* > $R/basin.md
+# One round of ten seeds per beta: its sweep, the per-beta comparison, the done-when run
+# and its gait figure, the per-seed table, and the contextual, octopod and tight-body
+# runs of the same configuration. Arguments: the sweep file, its runs folder, the PPO
+# runs' name (the octopod's is ppo_octopod_ + its suffix), the suffix of the outputs,
+# and the done-when beta and seed.
+hexapod_round() {
+  S=$1 D=$2 N=$3 X=$4 B=$5 E=$6
+  $C sweep $S --max-parallel 1
+  $C compare $D/$N/beta=0.85 $D/$N/beta=0.9 $D/$N/beta=0.95 \
+    $D/oracle_hexapod/beta=0.85 $D/oracle_hexapod/beta=0.9 $D/oracle_hexapod/beta=0.95 \
+    --out $R/hexapod_$X > /dev/null
+  $C compare $D/$N/beta=$B $D/oracle_hexapod/beta=$B --out $R/done_when_$X > /dev/null
+  $C evaluate $D/$N/beta=$B/seed_$E --out $R/gait_hexapod_$X > /dev/null
+  .venv/bin/python $R/seeds.py $D/$N/beta=0.85/seed_* $D/$N/beta=0.9/seed_* \
+    $D/$N/beta=0.95/seed_* > $R/seeds_$X.md
+  $C compare $D/${N}_contextual $D/oracle_hexapod_contextual \
+    --out $R/hexapod_${X}_contextual > /dev/null
+  $C compare $D/ppo_octopod_${N#ppo_hexapod_} $D/oracle_octopod --out $R/octopod_$X > /dev/null
+  $C compare $D/${N}_tight $D/oracle_hexapod_tight --out $R/hexapod_${X}_tight > /dev/null
+}
 # third round (configs/ppo_hexapod_annealed.yaml: annealed exploration std, 256-env one-step
-# rollouts): ten seeds per beta and the done-when check
-K=runs/insects_annealed
-$C sweep configs/sweep_insects_annealed.yaml --max-parallel 1
-$C compare $K/ppo_hexapod_annealed/beta=0.85 $K/ppo_hexapod_annealed/beta=0.9 \
-  $K/ppo_hexapod_annealed/beta=0.95 \
-  $K/oracle_hexapod/beta=0.85 $K/oracle_hexapod/beta=0.9 $K/oracle_hexapod/beta=0.95 \
-  --out $R/hexapod_annealed > /dev/null
-$C compare $K/ppo_hexapod_annealed/beta=0.87 $K/oracle_hexapod/beta=0.87 \
-  --out $R/done_when_annealed > /dev/null
-$C evaluate $K/ppo_hexapod_annealed/beta=0.87/seed_31 --out $R/gait_hexapod_annealed > /dev/null
-.venv/bin/python $R/seeds.py $K/ppo_hexapod_annealed/beta=0.85/seed_* \
-  $K/ppo_hexapod_annealed/beta=0.9/seed_* $K/ppo_hexapod_annealed/beta=0.95/seed_* \
-  > $R/seeds_annealed.md
-$C compare $K/ppo_hexapod_annealed_contextual $K/oracle_hexapod_contextual \
-  --out $R/hexapod_annealed_contextual > /dev/null
-$C compare $K/ppo_octopod_annealed $K/oracle_octopod --out $R/octopod_annealed > /dev/null
-$C compare $K/ppo_hexapod_annealed_tight $K/oracle_hexapod_tight --out $R/hexapod_annealed_tight > /dev/null
+# rollouts): ten seeds per beta, the done-when check (seed 31, beta 0.87), one seed each
+# contextual, octopod and tight body
+hexapod_round configs/sweep_insects_annealed.yaml runs/insects_annealed ppo_hexapod_annealed \
+  annealed 0.87 31
 # after the third round: is the anneal's start the lever at beta = 0.85? (README, "Is the
 # anneal's start the lever")
 A=runs/insects_anneal_start
@@ -87,20 +94,5 @@ $C compare $F/ppo_hexapod_lr1e3/beta=0.85 $F/ppo_hexapod_lr1e3/beta=0.9 \
 # fifth round (configs/ppo_hexapod.yaml: the third round's with 512-env rollouts; README,
 # "Fifth round"): ten seeds per beta, the done-when check (seed 37, beta 0.91) and one
 # seed each contextual, octopod and tight body
-V=runs/insects_fifth
-$C sweep configs/sweep_insects_fifth.yaml --max-parallel 1
-$C compare $V/ppo_hexapod_512/beta=0.85 $V/ppo_hexapod_512/beta=0.9 \
-  $V/ppo_hexapod_512/beta=0.95 \
-  $V/oracle_hexapod/beta=0.85 $V/oracle_hexapod/beta=0.9 $V/oracle_hexapod/beta=0.95 \
-  --out $R/hexapod_fifth > /dev/null
-$C compare $V/ppo_hexapod_512/beta=0.91 $V/oracle_hexapod/beta=0.91 \
-  --out $R/done_when_fifth > /dev/null
-$C evaluate $V/ppo_hexapod_512/beta=0.91/seed_37 --out $R/gait_hexapod_fifth > /dev/null
-.venv/bin/python $R/seeds.py $V/ppo_hexapod_512/beta=0.85/seed_* \
-  $V/ppo_hexapod_512/beta=0.9/seed_* $V/ppo_hexapod_512/beta=0.95/seed_* \
-  > $R/seeds_fifth.md
-$C compare $V/ppo_hexapod_512_contextual $V/oracle_hexapod_contextual \
-  --out $R/hexapod_fifth_contextual > /dev/null
-$C compare $V/ppo_octopod_512 $V/oracle_octopod --out $R/octopod_fifth > /dev/null
-$C compare $V/ppo_hexapod_512_tight $V/oracle_hexapod_tight --out $R/hexapod_fifth_tight > /dev/null
+hexapod_round configs/sweep_insects_fifth.yaml runs/insects_fifth ppo_hexapod_512 fifth 0.91 37
 .venv/bin/python $R/paste.py
