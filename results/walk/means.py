@@ -11,7 +11,8 @@ policy keeps the phases of its start). Only decisions with a mean inside the box
 still change the phases; the table says how many there are in the warm-up and in the
 scored window, and the run's margin / optimum.
 
-Run: ``python results/walk/means.py runs/walk_final/b* > results/walk/final/means.md``.
+Run: ``python results/walk/means.py runs/walk_final/b85_s*/ > results/walk/final/means.md``
+(the trailing slash keeps the ``.time`` files out of the glob).
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def one_run(run: Path) -> dict[str, Any]:
     std = np.exp(model.policy.log_std.detach().numpy().astype(np.float64))
     obs, info = env.reset(seed=0)
     rows: list[tuple[float, int, np.ndarray]] = []
-    total, done = 0.0, False
+    done = False
     while not done:
         with torch.no_grad():
             dist = model.policy.get_distribution(torch.as_tensor(obs[None], dtype=torch.float32))
@@ -50,8 +51,7 @@ def one_run(run: Path) -> dict[str, Any]:
         assert isinstance(normal, torch.distributions.Normal)
         mean = normal.mean.numpy()[0].astype(np.float64)
         rows.append((float(info["time"]), int(info["leg"]), mean))
-        obs, r, done, _, info = env.step(np.clip(mean, -1.0, 1.0).astype(np.float32))
-        total += float(r)
+        obs, _, done, _, info = env.step(np.clip(mean, -1.0, 1.0).astype(np.float32))
     frozen = [bool(np.all(m > 1.0 + STDS_PAST * std)) for _, _, m in rows]
     warm = [t < env.task.warmup for t, _, _ in rows]
     evaluation = json.loads((run / "evaluation.json").read_text(encoding="utf-8"))
@@ -61,15 +61,12 @@ def one_run(run: Path) -> dict[str, Any]:
         "beta": cfg.env.beta,
         "gae_lambda": cfg.ppo.gae_lambda,
         "ratio": float(evaluation["ratio_min"]),
-        "return": total,
-        "std": std.tolist(),
         "warmup": (sum(f for f, w in zip(frozen, warm, strict=True) if w), sum(warm)),
         "window": (
             sum(f for f, w in zip(frozen, warm, strict=True) if not w),
             len(rows) - sum(warm),
         ),
         "inside": [(t, leg, m.tolist()) for t, leg, m in inside],
-        "smallest": float(min(float(m.min()) for _, _, m in rows)),
     }
 
 
