@@ -44,6 +44,7 @@ __all__ = [
     "LogConfig",
     "OffPolicyConfig",
     "PPOConfig",
+    "RestartsConfig",
     "apply_overrides",
     "check_runnable",
     "config_from_dict",
@@ -259,6 +260,25 @@ class EvalConfig:
 
 
 @dataclass
+class RestartsConfig:
+    """Independent starts of one run, of which the best-scoring is kept (``agents.train``).
+
+    Each candidate trains from its own seed (derived from ``seed``) for ``select_at``
+    env steps on the schedules of the whole run; the one whose deterministic policy has
+    the highest mean margin over the evaluation betas (the environment's reward, as in
+    ``progress.csv``) is trained on to the end. ``total_steps`` counts every candidate's
+    steps, so the kept one's schedules span ``total_steps - (candidates - 1) * select_at``.
+    """
+
+    candidates: int = _f(1, "Starts from seeds derived from `seed` (1: an ordinary run).", ge=1)
+    select_at: int = _f(
+        0,
+        "With candidates > 1: env steps each candidate trains before the best is kept.",
+        ge=0,
+    )
+
+
+@dataclass
 class ExperimentConfig:
     """One run: algorithm, budget, seed, environment, hyperparameters, logging, evaluation."""
 
@@ -275,6 +295,9 @@ class ExperimentConfig:
     baseline: BaselineConfig = field(default_factory=BaselineConfig, metadata={"doc": "Baselines."})
     log: LogConfig = field(default_factory=LogConfig, metadata={"doc": "Logging."})
     eval: EvalConfig = field(default_factory=EvalConfig, metadata={"doc": "Evaluation."})
+    restarts: RestartsConfig = field(
+        default_factory=RestartsConfig, metadata={"doc": "Restarts (best of several starts)."}
+    )
 
     # ----------------------------------------------------------------- derived
     @property
@@ -646,10 +669,34 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
             f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
             "(not starting with a dot; it names the run folder runs/NAME)"
         )
+    _check_restarts(cfg, source)
     if cfg.contextual and cfg.algo in ("random", "cma"):
         raise ConfigError(
             f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
             "fixed env.beta, not env.beta_range"
+        )
+
+
+def _check_restarts(cfg: ExperimentConfig, source: str) -> None:
+    k, at = cfg.restarts.candidates, cfg.restarts.select_at
+    if k == 1:
+        return
+    if cfg.algo not in RL_ALGOS:
+        raise ConfigError(
+            f"{_where('restarts.candidates', source)}: restarts are for trained algorithms "
+            f"({', '.join(RL_ALGOS)}), not {cfg.algo}"
+        )
+    if at <= 0 or k * at >= cfg.total_steps:
+        raise ConfigError(
+            f"{_where('restarts.select_at', source)}: {at} must be > 0 and leave the kept "
+            f"candidate steps past it: candidates * select_at = {k * at} must be < "
+            f"total_steps = {cfg.total_steps}"
+        )
+    rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
+    if cfg.algo in ("ppo", "a2c") and at % rollout:
+        raise ConfigError(
+            f"{_where('restarts.select_at', source)}: {at} is not a whole number of "
+            f"rollouts of n_envs * n_steps = {rollout} env steps"
         )
 
 

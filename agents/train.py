@@ -34,6 +34,8 @@ where tanh saturates in float32, not exactly as the clipped Gaussian of PPO does
 
 from __future__ import annotations
 
+import csv
+import dataclasses
 import hashlib
 import io
 import json
@@ -43,7 +45,7 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 
@@ -53,22 +55,34 @@ from agents.config import (
     RL_ALGOS,
     ExperimentConfig,
     PPOConfig,
+    RestartsConfig,
     check_runnable,
     config_to_dict,
 )
 from agents.evaluate import PolicySource, curve_point, final_evaluation
 from agents.runs import (
+    CURVE_FIELDS,
     ProgressLog,
     RunError,
     atomic_write_bytes,
     atomic_write_json,
+    atomic_write_text,
     check_owner,
     is_finished,
     lock_run,
+    read_curve,
     write_header,
 )
 
-__all__ = ["latest_checkpoint", "make_vec_env", "read_manifest", "save_checkpoint", "train"]
+__all__ = [
+    "candidate_config",
+    "candidate_seeds",
+    "latest_checkpoint",
+    "make_vec_env",
+    "read_manifest",
+    "save_checkpoint",
+    "train",
+]
 
 
 def make_vec_env(cfg: ExperimentConfig, n_envs: int | None = None) -> Any:
@@ -498,11 +512,13 @@ def _make_callback(
     log: ProgressLog,
     state: dict[str, Any],
     quiet: bool,
+    stop_at: int | None = None,
 ) -> Any:
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
     betas = cfg.eval_betas()
+    stop = math.inf if stop_at is None else stop_at
 
     class RunCallback(BaseCallback):
         """Learning curve, checkpoints and progress bar."""
@@ -519,6 +535,8 @@ def _make_callback(
                 dynamic_ncols=True,
             )
             self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * cfg.log.eval_every
+            self.stopped = False
+            self.logged_at = -1
             every = cfg.log.checkpoint_every
             self.next_ckpt = (self.num_timesteps // every + 1) * every if every else math.inf
             if self.num_timesteps == 0:
@@ -537,6 +555,7 @@ def _make_callback(
             row.update(env_steps=self.num_timesteps, wall_time=round(self._wall(), 3))
             row["train_reward_mean"] = "" if math.isnan(mean) else mean
             log.append(row)
+            self.logged_at = self.num_timesteps
             if row["success"] and state["first_success"] is None:
                 state["first_success"] = (self.num_timesteps, self._wall())
             self.bar.set_postfix(ratio=f"{row['ratio_min']:.3f}", seq=row["sequences"])
@@ -569,17 +588,23 @@ def _make_callback(
                 self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * (
                     cfg.log.eval_every
                 )
-            if self.num_timesteps >= self.next_ckpt:
+            if self.num_timesteps >= stop:  # a restart candidate, to be selected or not
+                if self.logged_at != self.num_timesteps:
+                    self._log_row()
+                self._save_checkpoint()
+                self.stopped = True  # the rollout just started is dropped by _on_step
+            elif self.num_timesteps >= self.next_ckpt:
                 self._save_checkpoint()
                 every = cfg.log.checkpoint_every
                 self.next_ckpt = (self.num_timesteps // every + 1) * every
 
         def _on_step(self) -> bool:
             self.bar.update(self.training_env.num_envs)
-            return True
+            return not self.stopped
 
         def _on_training_end(self) -> None:
-            self._log_row()
+            if not self.stopped:
+                self._log_row()
             self.bar.close()
 
     return RunCallback()
@@ -642,16 +667,65 @@ def train(
         return _train_locked(cfg, run, argv, resume, quiet)
 
 
+class _Learned(NamedTuple):
+    """What ``_learn`` leaves: the model (None for a candidate stopped at its selection
+    step), seconds of training in all, and the first success ``(env steps, seconds)``."""
+
+    model: Any
+    wall_time: float
+    first_success: tuple[int, float] | None
+
+
 def _train_locked(
     cfg: ExperimentConfig, run: Path, argv: Sequence[str] | None, resume: bool, quiet: bool
 ) -> dict[str, Any]:
-    import torch
-    from stable_baselines3.common.utils import set_random_seed
-
     if is_finished(run):
         if resume:
             return dict(json.loads((run / "evaluation.json").read_text(encoding="utf-8")))
         raise RunError(f"{run} already holds a finished run; choose another --out")
+    if cfg.restarts.candidates > 1:
+        return _train_restarts(cfg, run, argv, resume, quiet)
+    done = _learn(cfg, run, argv, resume, quiet)
+    return _final_evaluation(cfg, run, done, int(done.model.num_timesteps))
+
+
+def _final_evaluation(
+    cfg: ExperimentConfig, run: Path, done: _Learned, env_steps: int
+) -> dict[str, Any]:
+    if cfg.walking:
+        return walk.final_evaluation(
+            cfg,
+            run,
+            done.model,
+            env_steps=env_steps,
+            wall_time=done.wall_time,
+            first_success=done.first_success,
+        )
+    return final_evaluation(
+        cfg,
+        run,
+        PolicySource(done.model),
+        env_steps=env_steps,
+        wall_time=done.wall_time,
+        first_success=done.first_success,
+        figure=cfg.eval.figure,
+    )
+
+
+def _learn(
+    cfg: ExperimentConfig,
+    run: Path,
+    argv: Sequence[str] | None,
+    resume: bool,
+    quiet: bool,
+    stop_at: int | None = None,
+) -> _Learned:
+    """Learn into ``run`` (resuming from its newest checkpoint with ``resume``) and save
+    model.zip; with ``stop_at``, stop at the first rollout boundary at or past it instead,
+    leaving a checkpoint there (and no model.zip)."""
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
+
     check_owner(run, config_to_dict(cfg), restart=resume)
     torch.set_num_threads(cfg.torch_threads)
     ckpt = latest_checkpoint(run) if resume else None
@@ -695,7 +769,7 @@ def _train_locked(
             model.load_replay_buffer(str(buffer))
     else:
         model = build_model(cfg, venv, tb_dir, state)
-    callback: Any = _make_callback(cfg, run, log, state, quiet)
+    callback: Any = _make_callback(cfg, run, log, state, quiet, stop_at)
     if cfg.algo in ("ppo", "a2c") and cfg.ppo.discount_per_time:
         from agents.time_discount import TimeDiscountCallback
 
@@ -708,26 +782,116 @@ def _train_locked(
             reset_num_timesteps=ckpt is None,
             tb_log_name=cfg.algo.upper(),
         )
+    wall = state["wall_offset"] + time.perf_counter() - state["t0"]
+    venv.close()
+    if stop_at is not None:
+        return _Learned(None, wall, state["first_success"])
     buf = io.BytesIO()
     model.save(buf)
     atomic_write_bytes(run / "model.zip", buf.getvalue())
-    wall = state["wall_offset"] + time.perf_counter() - state["t0"]
-    venv.close()
-    if cfg.walking:
-        return walk.final_evaluation(
-            cfg,
-            run,
-            model,
-            env_steps=int(model.num_timesteps),
-            wall_time=wall,
-            first_success=state["first_success"],
-        )
-    return final_evaluation(
+    return _Learned(model, wall, state["first_success"])
+
+
+SELECTION = "selection.json"
+"""A restarts run's choice: each candidate's seed, steps and deterministic mean margin at
+the selection step, and the kept one (written once every candidate has stopped)."""
+
+
+def candidate_seeds(cfg: ExperimentConfig) -> list[int]:
+    """The restart candidates' seeds: independent streams of numpy's ``SeedSequence(seed)``."""
+    state = np.random.SeedSequence(cfg.seed).generate_state(cfg.restarts.candidates)
+    return [int(x) for x in state]
+
+
+def candidate_config(cfg: ExperimentConfig, seed: int) -> ExperimentConfig:
+    """One restart candidate: an ordinary run of ``seed`` whose schedules span the kept
+    candidate's steps, ``total_steps - (candidates - 1) * select_at``."""
+    r = cfg.restarts
+    return dataclasses.replace(
         cfg,
-        run,
-        PolicySource(model),
-        env_steps=int(model.num_timesteps),
-        wall_time=wall,
-        first_success=state["first_success"],
-        figure=cfg.eval.figure,
+        seed=seed,
+        total_steps=cfg.total_steps - (r.candidates - 1) * r.select_at,
+        restarts=RestartsConfig(),
     )
+
+
+def _stopped_at(sub: Path) -> tuple[int, float] | None:
+    """``(env steps, seconds)`` of a candidate's checkpoint, or None if it has none."""
+    ckpt = latest_checkpoint(sub, warn=False) if sub.is_dir() else None
+    if ckpt is None:
+        return None
+    meta = read_manifest(ckpt)
+    return int(meta["env_steps"]), float(meta["wall_time"])
+
+
+def _margin_at(sub: Path, steps: int) -> float:
+    rows = [r for r in read_curve(sub / "progress.csv") if r["env_steps"] == str(steps)]
+    if not rows:
+        raise RunError(f"{sub}: progress.csv has no row at the selection step {steps}")
+    return float(rows[-1]["margin_mean"])
+
+
+def _train_restarts(
+    cfg: ExperimentConfig, run: Path, argv: Sequence[str] | None, resume: bool, quiet: bool
+) -> dict[str, Any]:
+    """Train every candidate to ``restarts.select_at`` (in ``candidates/seed_<s>/``),
+    keep the one with the highest deterministic mean margin there (ties: the first), train
+    it to the end, and evaluate it in ``run``. Resumable at every stage: a stopped
+    candidate is not trained again, the selection is written once."""
+    check_owner(run, config_to_dict(cfg), restart=resume)
+    subs = {s: run / "candidates" / f"seed_{s}" for s in candidate_seeds(cfg)}
+    write_header(run, config_to_dict(cfg), argv, resumed=resume and (run / "candidates").exists())
+    if (run / SELECTION).exists():
+        selection = json.loads((run / SELECTION).read_text(encoding="utf-8"))
+    else:
+        rows = []
+        for k, (seed, sub) in enumerate(subs.items()):
+            if _stopped_at(sub) is None:
+                if not quiet:
+                    print(f"candidate {k + 1} of {len(subs)}: seed {seed}", file=sys.stderr)
+                _learn(
+                    candidate_config(cfg, seed),
+                    sub,
+                    argv,
+                    sub.exists(),
+                    quiet,
+                    cfg.restarts.select_at,
+                )
+            at = _stopped_at(sub)
+            assert at is not None  # _learn left a checkpoint at its stop
+            rows.append(
+                {
+                    "seed": seed,
+                    "env_steps": at[0],
+                    "wall_time": at[1],
+                    "margin_mean": _margin_at(sub, at[0]),
+                }
+            )
+        best = max(range(len(rows)), key=lambda i: (rows[i]["margin_mean"], -i))
+        selection = {"kept_seed": rows[best]["seed"], "candidates": rows}
+        atomic_write_json(run / SELECTION, selection)
+    kept = int(selection["kept_seed"])
+    done = _learn(candidate_config(cfg, kept), subs[kept], argv, True, quiet)
+    others = [c for c in selection["candidates"] if c["seed"] != kept]
+    steps_before = sum(int(c["env_steps"]) for c in others)
+    wall_before = sum(float(c["wall_time"]) for c in others)
+    _shift_curve(subs[kept] / "progress.csv", run / "progress.csv", steps_before, wall_before)
+    first = done.first_success
+    if first is not None:
+        first = (first[0] + steps_before, first[1] + wall_before)
+    total = _Learned(done.model, done.wall_time + wall_before, first)
+    return _final_evaluation(cfg, run, total, int(done.model.num_timesteps) + steps_before)
+
+
+def _shift_curve(src: Path, dst: Path, steps: int, wall: float) -> None:
+    """The kept candidate's learning curve, counted after the other candidates' steps and
+    seconds (as if they had run first)."""
+    rows = read_curve(src)
+    for r in rows:
+        r["env_steps"] = str(int(r["env_steps"]) + steps)
+        r["wall_time"] = str(round(float(r["wall_time"]) + wall, 3))
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(CURVE_FIELDS), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write_text(dst, buf.getvalue())
