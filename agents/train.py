@@ -26,6 +26,11 @@ any moment leaves either a complete checkpoint or a torn one without a valid man
 resume takes the newest complete checkpoint and says which torn ones it skipped
 (``latest_checkpoint``), then checks ``progress.csv`` against the manifest.
 
+Restarts (``restarts.candidates`` > 1, docs/agents.md): each candidate is an ordinary
+run in ``candidates/seed_<s>/`` that stops at ``restarts.select_at`` with a checkpoint;
+the one with the best deterministic margin there is resumed to the end, so it is
+exactly its uninterrupted run, and evaluated in the run folder.
+
 TD3 and SAC (``algo: td3 | sac``) also save their replay buffer beside each checkpoint
 (``step_<N>.buffer.pkl``, written before the manifest) and load it on resume. They
 squash their actions with tanh: the deterministic action reaches the box edge only
@@ -786,10 +791,14 @@ def _learn(
     venv.close()
     if stop_at is not None:
         return _Learned(None, wall, state["first_success"])
+    _save_model(model, run / "model.zip")
+    return _Learned(model, wall, state["first_success"])
+
+
+def _save_model(model: Any, path: Path) -> None:
     buf = io.BytesIO()
     model.save(buf)
-    atomic_write_bytes(run / "model.zip", buf.getvalue())
-    return _Learned(model, wall, state["first_success"])
+    atomic_write_bytes(path, buf.getvalue())
 
 
 SELECTION = "selection.json"
@@ -872,6 +881,7 @@ def _train_restarts(
         atomic_write_json(run / SELECTION, selection)
     kept = int(selection["kept_seed"])
     done = _learn(candidate_config(cfg, kept), subs[kept], argv, True, quiet)
+    _save_model(done.model, run / "model.zip")  # the run's model, for creep evaluate
     others = [c for c in selection["candidates"] if c["seed"] != kept]
     steps_before = sum(int(c["env_steps"]) for c in others)
     wall_before = sum(float(c["wall_time"]) for c in others)

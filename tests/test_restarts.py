@@ -108,6 +108,11 @@ def test_the_best_candidate_is_kept_and_trained_as_its_own_run(tmp_path: Path) -
     own = [int(r["env_steps"]) for r in read_curve(single / "progress.csv")]
     assert shifted == [s + 256 for s in own], "the curve counts the other candidates first"
 
+    # the run's model is the kept candidate's, for creep evaluate
+    assert main(["evaluate", str(run), "--out", str(tmp_path / "ev")]) == 0
+    again = json.loads((tmp_path / "ev" / "evaluate.json").read_text())
+    assert [p["gait"] for p in again["points"]] == _gaits(run)
+
     # compare sees one run, not its candidates
     assert main(["compare", str(run), "--out", str(tmp_path / "cmp")]) == 0
     groups = json.loads((tmp_path / "cmp" / "compare.json").read_text())["groups"]
