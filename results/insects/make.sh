@@ -2,10 +2,10 @@
 # Regenerates results/insects/ (run from the repository root, after `make test` or
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
 # octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweeps
-# (runs/insects/, runs/insects_bounded/, runs/insects_annealed/, runs/insects_fourth/ and
-# runs/insects_fifth/, gitignored; finished runs are skipped, so this resumes), the
-# census of the representation, comparisons, per-seed tables and gait figures, all
-# pasted into README.md.
+# (runs/insects/, runs/insects_bounded/, runs/insects_annealed/, runs/insects_fourth/,
+# runs/insects_fifth/ and runs/insects_sixth/, gitignored; finished runs are skipped, so
+# this resumes), the census of the representation, comparisons, per-seed tables and gait
+# figures, all pasted into README.md.
 set -e
 C=.venv/bin/creep
 I=runs/insects
@@ -45,17 +45,18 @@ $C evaluate $J/ppo_hexapod_bounded_tight/beta=0.9/seed_0 --out $R/gait_hexapod_t
 # and its gait figure, the per-seed table, and the contextual, octopod and tight-body
 # runs of the same configuration. Arguments: the sweep file, its runs folder, the PPO
 # runs' name (the octopod's is ppo_octopod_ + its suffix), the suffix of the outputs,
-# and the done-when beta and seed.
+# the done-when beta and seed, and optionally the seed folders that count (a glob;
+# default all).
 hexapod_round() {
-  S=$1 D=$2 N=$3 X=$4 B=$5 E=$6
+  S=$1 D=$2 N=$3 X=$4 B=$5 E=$6 G=${7:-seed_*}
   $C sweep $S --max-parallel 1
-  $C compare $D/$N/beta=0.85 $D/$N/beta=0.9 $D/$N/beta=0.95 \
+  $C compare $D/$N/beta=0.85/$G $D/$N/beta=0.9/$G $D/$N/beta=0.95/$G \
     $D/oracle_hexapod/beta=0.85 $D/oracle_hexapod/beta=0.9 $D/oracle_hexapod/beta=0.95 \
     --out $R/hexapod_$X > /dev/null
   $C compare $D/$N/beta=$B $D/oracle_hexapod/beta=$B --out $R/done_when_$X > /dev/null
   $C evaluate $D/$N/beta=$B/seed_$E --out $R/gait_hexapod_$X > /dev/null
-  .venv/bin/python $R/seeds.py $D/$N/beta=0.85/seed_* $D/$N/beta=0.9/seed_* \
-    $D/$N/beta=0.95/seed_* > $R/seeds_$X.md
+  .venv/bin/python $R/seeds.py $D/$N/beta=0.85/$G $D/$N/beta=0.9/$G \
+    $D/$N/beta=0.95/$G > $R/seeds_$X.md
   $C compare $D/${N}_contextual $D/oracle_hexapod_contextual \
     --out $R/hexapod_${X}_contextual > /dev/null
   $C compare $D/ppo_octopod_${N#ppo_hexapod_} $D/oracle_octopod --out $R/octopod_$X > /dev/null
@@ -95,4 +96,27 @@ $C compare $F/ppo_hexapod_lr1e3/beta=0.85 $F/ppo_hexapod_lr1e3/beta=0.9 \
 # "Fifth round"): ten seeds per beta, the done-when check (seed 37, beta 0.91) and one
 # seed each contextual, octopod and tight body
 hexapod_round configs/sweep_insects_fifth.yaml runs/insects_fifth ppo_hexapod_512 fifth 0.91 37
+# sixth round (configs/ppo_hexapod_restarts.yaml: two starts of the fifth round's configuration,
+# the better at 98,304 env steps trained on; README, "Sixth round"): seeds 0-9 per beta
+# as in the earlier rounds, then seeds 10-19 that no earlier round used, the done-when
+# check (seed 41, beta 0.93), one seed each contextual, octopod and tight body, and
+# every run's choice between its two starts; first, what the fifth round's runs played
+# at 98,304 steps
+P=runs/insects_fifth/ppo_hexapod_512
+.venv/bin/python $R/at_step.py 98304 $P/beta=0.85/seed_*/ $P/beta=0.9/seed_*/ \
+  $P/beta=0.95/seed_*/ > $R/fifth_at_98304.md
+hexapod_round configs/sweep_insects_sixth.yaml runs/insects_sixth ppo_hexapod_restarts sixth \
+  0.93 41 'seed_[0-9]'
+H=runs/insects_sixth/ppo_hexapod_restarts
+$C compare $H/beta=0.85/seed_1[0-9] $H/beta=0.9/seed_1[0-9] $H/beta=0.95/seed_1[0-9] \
+  --out $R/hexapod_sixth_unused > /dev/null
+.venv/bin/python $R/restarts.py $H/beta=0.85/seed_*/ $H/beta=0.9/seed_*/ \
+  $H/beta=0.95/seed_*/ $H/beta=0.93/seed_*/ > $R/restarts_sixth.md
+.venv/bin/python $R/phases.py $H/beta=0.95/seed_*/ > $R/phases_sixth.md
+$C evaluate $H/beta=0.95/seed_3 --out $R/gait_hexapod_sixth_trapped > /dev/null
+# its ablations: one start on the kept start's schedule, one start of half the budget
+for abl in 884k half; do
+  .venv/bin/python $R/seeds.py runs/insects_sixth/ppo_hexapod_512_$abl/beta=*/seed_*/ \
+    > $R/seeds_sixth_$abl.md
+done
 .venv/bin/python $R/paste.py
