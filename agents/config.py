@@ -264,10 +264,11 @@ class RestartsConfig:
     """Independent starts of one run, of which the best-scoring is kept (``agents.train``).
 
     Each candidate trains from its own seed (derived from ``seed``) for ``select_at``
-    env steps on the schedules of the whole run; the one whose deterministic policy has
-    the highest mean margin over the evaluation betas (the environment's reward, as in
-    ``progress.csv``) is trained on to the end. ``total_steps`` counts every candidate's
-    steps, so the kept one's schedules span ``total_steps - (candidates - 1) * select_at``.
+    env steps; the one whose deterministic policy has the highest mean margin over the
+    evaluation betas (the environment's reward, as in ``progress.csv``) is trained on.
+    ``total_steps`` counts every candidate's steps, so the kept one trains
+    ``total_steps - (candidates - 1) * select_at`` in all; ``schedule`` says whether its
+    schedules span those steps or ``total_steps``.
     """
 
     candidates: int = _f(1, "Starts from seeds derived from `seed` (1: an ordinary run).", ge=1)
@@ -275,6 +276,12 @@ class RestartsConfig:
         0,
         "With candidates > 1: env steps each candidate trains before the best is kept.",
         ge=0,
+    )
+    schedule: Literal["kept", "budget"] = _f(
+        "kept",
+        "What the schedules span: 'kept', the kept candidate's steps (its anneal ends with "
+        "the budget); 'budget', total_steps (it stops when the budget is spent, before "
+        "its anneal ends).",
     )
 
 

@@ -39,6 +39,7 @@ where tanh saturates in float32, not exactly as the clipped Gaussian of PPO does
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import hashlib
@@ -517,13 +518,12 @@ def _make_callback(
     log: ProgressLog,
     state: dict[str, Any],
     quiet: bool,
-    stop_at: int | None = None,
+    until: int,
 ) -> Any:
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
     betas = cfg.eval_betas()
-    stop = math.inf if stop_at is None else stop_at
 
     class RunCallback(BaseCallback):
         """Learning curve, checkpoints and progress bar."""
@@ -540,7 +540,6 @@ def _make_callback(
                 dynamic_ncols=True,
             )
             self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * cfg.log.eval_every
-            self.stopped = False
             self.logged_at = -1
             every = cfg.log.checkpoint_every
             self.next_ckpt = (self.num_timesteps // every + 1) * every if every else math.inf
@@ -593,23 +592,23 @@ def _make_callback(
                 self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * (
                     cfg.log.eval_every
                 )
-            if self.num_timesteps >= stop:  # a restart candidate, to be selected or not
+            if self.num_timesteps >= until:  # stop before this rollout steps the envs
                 if self.logged_at != self.num_timesteps:
                     self._log_row()
                 self._save_checkpoint()
-                self.stopped = True  # the rollout just started is dropped by _on_step
-            elif self.num_timesteps >= self.next_ckpt:
+                self.bar.close()
+                raise _Stopped
+            if self.num_timesteps >= self.next_ckpt:
                 self._save_checkpoint()
                 every = cfg.log.checkpoint_every
                 self.next_ckpt = (self.num_timesteps // every + 1) * every
 
         def _on_step(self) -> bool:
             self.bar.update(self.training_env.num_envs)
-            return not self.stopped
+            return True
 
         def _on_training_end(self) -> None:
-            if not self.stopped:
-                self._log_row()
+            self._log_row()
             self.bar.close()
 
     return RunCallback()
@@ -672,9 +671,13 @@ def train(
         return _train_locked(cfg, run, argv, resume, quiet)
 
 
+class _Stopped(Exception):
+    """Raised by the run callback at ``_learn``'s ``until``, before the next rollout."""
+
+
 class _Learned(NamedTuple):
-    """What ``_learn`` leaves: the model (None for a candidate stopped at its selection
-    step), seconds of training in all, and the first success ``(env steps, seconds)``."""
+    """What ``_learn`` leaves: the model, seconds of training in all, and the first
+    success ``(env steps, seconds)``."""
 
     model: Any
     wall_time: float
@@ -691,6 +694,7 @@ def _train_locked(
     if cfg.restarts.candidates > 1:
         return _train_restarts(cfg, run, argv, resume, quiet)
     done = _learn(cfg, run, argv, resume, quiet)
+    _save_model(done.model, run / "model.zip")
     return _final_evaluation(cfg, run, done, int(done.model.num_timesteps))
 
 
@@ -723,11 +727,11 @@ def _learn(
     argv: Sequence[str] | None,
     resume: bool,
     quiet: bool,
-    stop_at: int | None = None,
+    until: int | None = None,
 ) -> _Learned:
-    """Learn into ``run`` (resuming from its newest checkpoint with ``resume``) and save
-    model.zip; with ``stop_at``, stop at the first rollout boundary at or past it instead,
-    leaving a checkpoint there (and no model.zip)."""
+    """Learn into ``run`` (resuming from its newest checkpoint with ``resume``) for
+    ``total_steps`` env steps, or, on the same schedules, only until ``until`` (the first
+    rollout boundary at or past it), leaving a checkpoint there to resume from."""
     import torch
     from stable_baselines3.common.utils import set_random_seed
 
@@ -774,24 +778,22 @@ def _learn(
             model.load_replay_buffer(str(buffer))
     else:
         model = build_model(cfg, venv, tb_dir, state)
-    callback: Any = _make_callback(cfg, run, log, state, quiet, stop_at)
+    end = cfg.total_steps if until is None else until
+    callback: Any = _make_callback(cfg, run, log, state, quiet, end)
     if cfg.algo in ("ppo", "a2c") and cfg.ppo.discount_per_time:
         from agents.time_discount import TimeDiscountCallback
 
         callback = [callback, TimeDiscountCallback()]
-    remaining = cfg.total_steps - start
-    if remaining > 0:
-        model.learn(
-            total_timesteps=remaining,
-            callback=callback,
-            reset_num_timesteps=ckpt is None,
-            tb_log_name=cfg.algo.upper(),
-        )
+    if start < min(end, cfg.total_steps):  # not already at its end
+        with contextlib.suppress(_Stopped):  # reached `until`
+            model.learn(
+                total_timesteps=cfg.total_steps - start,
+                callback=callback,
+                reset_num_timesteps=ckpt is None,
+                tb_log_name=cfg.algo.upper(),
+            )
     wall = state["wall_offset"] + time.perf_counter() - state["t0"]
     venv.close()
-    if stop_at is not None:
-        return _Learned(None, wall, state["first_success"])
-    _save_model(model, run / "model.zip")
     return _Learned(model, wall, state["first_success"])
 
 
@@ -812,16 +814,17 @@ def candidate_seeds(cfg: ExperimentConfig) -> list[int]:
     return [int(x) for x in state]
 
 
+def kept_steps(cfg: ExperimentConfig) -> int:
+    """The env steps the kept candidate trains in all: the budget less the others'."""
+    r = cfg.restarts
+    return cfg.total_steps - (r.candidates - 1) * r.select_at
+
+
 def candidate_config(cfg: ExperimentConfig, seed: int) -> ExperimentConfig:
     """One restart candidate: an ordinary run of ``seed`` whose schedules span the kept
-    candidate's steps, ``total_steps - (candidates - 1) * select_at``."""
-    r = cfg.restarts
-    return dataclasses.replace(
-        cfg,
-        seed=seed,
-        total_steps=cfg.total_steps - (r.candidates - 1) * r.select_at,
-        restarts=RestartsConfig(),
-    )
+    candidate's steps (``restarts.schedule: kept``) or the whole budget (``budget``)."""
+    steps = kept_steps(cfg) if cfg.restarts.schedule == "kept" else cfg.total_steps
+    return dataclasses.replace(cfg, seed=seed, total_steps=steps, restarts=RestartsConfig())
 
 
 def _stopped_at(sub: Path) -> tuple[int, float] | None:
@@ -845,8 +848,9 @@ def _train_restarts(
 ) -> dict[str, Any]:
     """Train every candidate to ``restarts.select_at`` (in ``candidates/seed_<s>/``),
     keep the one with the highest deterministic mean margin there (ties: the first), train
-    it to the end, and evaluate it in ``run``. Resumable at every stage: a stopped
-    candidate is not trained again, the selection is written once."""
+    it on until the budget is spent (``kept_steps``), and evaluate it in ``run``.
+    Resumable at every stage: a stopped candidate is not trained again, the selection is
+    written once."""
     check_owner(run, config_to_dict(cfg), restart=resume)
     subs = {s: run / "candidates" / f"seed_{s}" for s in candidate_seeds(cfg)}
     write_header(run, config_to_dict(cfg), argv, resumed=resume and (run / "candidates").exists())
@@ -854,19 +858,14 @@ def _train_restarts(
         selection = json.loads((run / SELECTION).read_text(encoding="utf-8"))
     else:
         rows = []
+        select_at = cfg.restarts.select_at
         for k, (seed, sub) in enumerate(subs.items()):
-            if _stopped_at(sub) is None:
+            at = _stopped_at(sub)
+            if at is None or at[0] < select_at:  # not started, or killed on the way
                 if not quiet:
                     print(f"candidate {k + 1} of {len(subs)}: seed {seed}", file=sys.stderr)
-                _learn(
-                    candidate_config(cfg, seed),
-                    sub,
-                    argv,
-                    sub.exists(),
-                    quiet,
-                    cfg.restarts.select_at,
-                )
-            at = _stopped_at(sub)
+                _learn(candidate_config(cfg, seed), sub, argv, sub.exists(), quiet, select_at)
+                at = _stopped_at(sub)
             assert at is not None  # _learn left a checkpoint at its stop
             rows.append(
                 {
@@ -880,7 +879,7 @@ def _train_restarts(
         selection = {"kept_seed": rows[best]["seed"], "candidates": rows}
         atomic_write_json(run / SELECTION, selection)
     kept = int(selection["kept_seed"])
-    done = _learn(candidate_config(cfg, kept), subs[kept], argv, True, quiet)
+    done = _learn(candidate_config(cfg, kept), subs[kept], argv, True, quiet, kept_steps(cfg))
     _save_model(done.model, run / "model.zip")  # the run's model, for creep evaluate
     others = [c for c in selection["candidates"] if c["seed"] != kept]
     steps_before = sum(int(c["env_steps"]) for c in others)

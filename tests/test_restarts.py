@@ -22,7 +22,12 @@ from agents.config import ConfigError, config_from_dict, dump_config, load_confi
 from agents.runs import read_curve
 from creep_env.cli import main
 
-RESTARTS = {"restarts.candidates": 3, "restarts.select_at": 128, "env.encoding": "ordered"}
+RESTARTS = {
+    "restarts.candidates": 3,
+    "restarts.select_at": 128,
+    "env.encoding": "ordered",
+    "log.checkpoint_every": 64,  # a candidate killed on its way to 128 has one to resume
+}
 
 
 def _config(tmp_path: Path, **changes: object) -> Path:
@@ -91,8 +96,8 @@ def test_the_best_candidate_is_kept_and_trained_as_its_own_run(tmp_path: Path) -
     for seed, margin in margins.items():  # each margin is its candidate's curve at 128
         rows = read_curve(run / "candidates" / f"seed_{seed}" / "progress.csv")
         assert float(next(r for r in rows if r["env_steps"] == "128")["margin_mean"]) == margin
-        done = (run / "candidates" / f"seed_{seed}" / "model.zip").exists()
-        assert done == (seed == kept), "only the kept candidate trains past the selection"
+        steps = [int(r["env_steps"]) for r in rows]
+        assert (max(steps) > 128) == (seed == kept), "only the kept one trains past 128"
 
     # the kept candidate, trained uninterrupted as an ordinary run, learns the same gait
     alone = tmp_path / "alone.yaml"
@@ -134,23 +139,23 @@ def test_a_killed_restarts_run_resumes_at_every_stage(tmp_path: Path) -> None:
     assert main(["train", *args, "--out", str(after)]) == 0
     for f in ("evaluation.json", "model.zip", "progress.csv"):
         (after / f).unlink(missing_ok=True)
-    (after / "candidates" / f"seed_{kept}" / "model.zip").unlink()
     stopped = {p: p.stat().st_mtime_ns for p in (after / "candidates").rglob("step_128.zip")}
     assert main(["train", "--resume", str(after), "--quiet"]) == 0
     assert _gaits(after) == _gaits(full)
     assert {p: p.stat().st_mtime_ns for p in stopped} == stopped, "no candidate retrained"
 
-    # killed before the selection: the last candidate never started
+    # killed before the selection: the last candidate never started, the second was
+    # on its way (a checkpoint at 64, none at 128)
     before = tmp_path / "before"
     assert main(["train", *args, "--out", str(before)]) == 0
-    last = sel["candidates"][-1]["seed"]
+    last, second = sel["candidates"][-1]["seed"], sel["candidates"][1]["seed"]
     for f in ("evaluation.json", "model.zip", "progress.csv", "selection.json"):
         (before / f).unlink(missing_ok=True)
-    (before / "candidates" / f"seed_{kept}" / "model.zip").unlink(missing_ok=True)
     shutil.rmtree(before / "candidates" / f"seed_{last}")
-    if kept != last:  # the kept one went on past 128: keep only its stop checkpoint
-        for ck in (before / "candidates" / f"seed_{kept}" / "checkpoints").iterdir():
-            if not ck.name.startswith("step_128."):
+    for seed in {kept, second} - {last}:  # back to the stop (kept) or to 64 (second)
+        keep = "step_64." if seed == second else "step_128."
+        for ck in (before / "candidates" / f"seed_{seed}" / "checkpoints").iterdir():
+            if int(ck.name.split(".")[0][5:]) > int(keep[5:-1]):
                 ck.unlink()
     assert main(["train", "--resume", str(before), "--quiet"]) == 0
     again = json.loads((before / "selection.json").read_text(encoding="utf-8"))
@@ -160,6 +165,33 @@ def test_a_killed_restarts_run_resumes_at_every_stage(tmp_path: Path) -> None:
         [c[k] for k in key] for c in sel["candidates"]
     ]
     assert _gaits(before) == _gaits(full)
+
+
+@pytest.mark.train
+def test_on_the_budget_schedule_the_kept_candidate_is_its_run_cut_short(tmp_path: Path) -> None:
+    from agents.train import candidate_config, kept_steps
+
+    cfg_path = _config(tmp_path, **{"restarts.schedule": "budget"})
+    run = tmp_path / "run"
+    assert (
+        main(["train", "--config", str(cfg_path), "--seed", "1", "--out", str(run), "--quiet"]) == 0
+    )
+    kept = json.loads((run / "selection.json").read_text(encoding="utf-8"))["kept_seed"]
+    cfg = load_config(cfg_path, overrides=["seed=1"])
+    alone, single = tmp_path / "alone.yaml", tmp_path / "single"
+    dump_config(candidate_config(cfg, kept), alone)  # the whole 512 steps, uninterrupted
+    assert main(["train", "--config", str(alone), "--out", str(single), "--quiet"]) == 0
+    stop = kept_steps(cfg)
+    assert stop == 256 and _evaluation(run)["env_steps"] == 512
+
+    def curve(path: Path, upto: int) -> list[tuple[str, str]]:
+        rows = read_curve(path / "progress.csv")
+        return [(r["env_steps"], r["margin_mean"]) for r in rows if int(r["env_steps"]) <= upto]
+
+    assert curve(run / "candidates" / f"seed_{kept}", stop) == curve(single, stop)
+    assert curve(run / "candidates" / f"seed_{kept}", 10**9)[-1][0] == str(stop)
+    final = float(curve(single, stop)[-1][1])  # the run's gait is the single run's at 256
+    assert _evaluation(run)["points"][0]["margin"] == pytest.approx(final, abs=1e-12)
 
 
 @pytest.mark.train
