@@ -3,10 +3,10 @@
 # (results/insects/README.md, "Sixth round"). Each start is ppo_hexapod.yaml (the
 # fifth round: free sort keys, a tanh-bounded mean, the std learned for the first 10%
 # of the steps and then annealed, 512-env one-step rollouts) on a run of 884,736 steps;
-# both stop at 98,304 steps (the end of the learned-std phase), the one whose
-# deterministic gait has the higher margin there (the env's reward) is trained on to
-# the end. The fifth round's failures chose the runner-up's footfall order in those
-# first steps and never left it. None of it is computed from the answer.
+# both stop at 98,304 steps (just past their learned-std phase, 10% of 884,736), and
+# the one whose deterministic gait has the higher margin there (the env's reward) is
+# trained on to the end. The fifth round's failures chose the runner-up's footfall
+# order in those first steps and never left it. None of it is computed from the answer.
 #   creep train --config configs/ppo_hexapod_restarts.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_restarts
 algo: ppo

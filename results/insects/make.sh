@@ -3,9 +3,9 @@
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
 # octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweeps
 # (runs/insects/, runs/insects_bounded/, runs/insects_annealed/, runs/insects_fourth/,
-# runs/insects_fifth/ and runs/insects_sixth/, gitignored; finished runs are skipped, so
-# this resumes), the census of the representation, comparisons, per-seed tables and gait
-# figures, all pasted into README.md.
+# runs/insects_fifth/, runs/insects_sixth/ and runs/insects_seventh/, gitignored;
+# finished runs are skipped, so this resumes), the census of the representation,
+# comparisons, per-seed tables and gait figures, all pasted into README.md.
 set -e
 C=.venv/bin/creep
 I=runs/insects
@@ -119,4 +119,18 @@ for abl in 884k half; do
   .venv/bin/python $R/seeds.py runs/insects_sixth/ppo_hexapod_512_$abl/beta=*/seed_*/ \
     > $R/seeds_sixth_$abl.md
 done
+# seventh round (configs/ppo_hexapod_budget.yaml: the sixth round's two starts, the kept
+# one on the schedules of the whole budget; README, "Seventh round"): seeds 0-9 and
+# 10-19 per beta, the done-when check (seed 53, beta 0.89), one seed each contextual,
+# octopod and tight body, every run's choice; first, where the fifth round's runs were
+# at 884,736 steps (the kept start's last step)
+.venv/bin/python $R/at_step.py 884736 $P/beta=0.85/seed_*/ $P/beta=0.9/seed_*/ \
+  $P/beta=0.95/seed_*/ > $R/fifth_at_884736.md
+hexapod_round configs/sweep_insects_seventh.yaml runs/insects_seventh ppo_hexapod_budget \
+  seventh 0.89 53 'seed_[0-9]'
+B=runs/insects_seventh/ppo_hexapod_budget
+$C compare $B/beta=0.85/seed_1[0-9] $B/beta=0.9/seed_1[0-9] $B/beta=0.95/seed_1[0-9] \
+  --out $R/hexapod_seventh_unused > /dev/null
+.venv/bin/python $R/restarts.py $B/beta=0.85/seed_*/ $B/beta=0.9/seed_*/ \
+  $B/beta=0.95/seed_*/ $B/beta=0.89/seed_*/ > $R/restarts_seventh.md
 .venv/bin/python $R/paste.py
