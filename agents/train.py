@@ -83,6 +83,7 @@ from agents.runs import (
 __all__ = [
     "candidate_config",
     "candidate_seeds",
+    "kept_steps",
     "latest_checkpoint",
     "make_vec_env",
     "read_manifest",
