@@ -1,17 +1,17 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
-# ordered encoding: the configuration that finds the oracle's best, the wave gait 164253,
-# at >= 99% of its optimum (results/insects/README.md, "Fifth round"). It is
-# ppo_hexapod_annealed.yaml (the third round: free sort keys, a tanh-bounded mean, the
-# std learned for the first 10% of the steps and then annealed from its learned value to
-# exp(-6) with the step size following it, one-step rollouts in one minibatch) with
-# rollouts of 512 envs instead of 256: half as many updates, each on twice the draws.
-# None of it is computed from the answer. The first round's settings are
-# ppo_hexapod_baseline.yaml.
+# ordered encoding, best of three starts within the issue's budget of 1M env steps
+# (results/insects/README.md, "Eighth round"): ppo_hexapod_budget.yaml (the seventh
+# round) with three starts instead of two. Each start is ppo_hexapod_512.yaml (the fifth
+# round), seed from SeedSequence(seed); all three stop at 98,304 steps, and the one
+# whose deterministic gait has the highest margin there (the env's reward) is trained
+# on the schedules of a 983,040-step run until the budget is spent, at 786,432 steps
+# of its own. Chosen over four starts after a pilot at beta 0.95 (seeds 0-9), where
+# both got 10 of 10. None of it is computed from the answer.
 #   creep train --config configs/ppo_hexapod.yaml --seed 0 --set env.beta=0.85
-name: ppo_hexapod_512
+name: ppo_hexapod_three
 algo: ppo
 seed: 0
-total_steps: 983_040         # 1920 rollouts of 512 envs x 1 step (the issue's budget: 1M)
+total_steps: 983_040         # in all: 3 x 98,304 + (786,432 - 98,304) (the issue's budget: 1M)
 env:
   beta: 0.9
   n_legs: 6
@@ -37,3 +37,7 @@ log:
   eval_every: 16384
   checkpoint_every: 262144
   tensorboard: false
+restarts:
+  candidates: 3              # three starts (seeds from SeedSequence(seed)) ...
+  select_at: 98_304          # ... trained for 192 rollouts each, then the best one goes on
+  schedule: budget           # on the schedules of all 983,040 steps, cut at 786,432

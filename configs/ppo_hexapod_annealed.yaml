@@ -5,7 +5,7 @@
 # mean) with a late exploration schedule: the std is learned for the first 10% of the
 # steps, then annealed from its learned value to exp(-6) (ppo.log_std_anneal_start,
 # ppo.log_std_final; the step size follows the std: lr_schedule std), and one-step
-# rollouts of 256 envs in one minibatch (as ppo_raw.yaml). ppo_hexapod.yaml is the same
+# rollouts of 256 envs in one minibatch (as ppo_raw.yaml). ppo_hexapod_512.yaml is the same
 # with rollouts of 512 envs. None of it is computed from the answer.
 #   creep train --config configs/ppo_hexapod_annealed.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_annealed

@@ -1,7 +1,7 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
 # ordered encoding, best of two starts within the issue's budget of 1M env steps, on the
 # whole budget's schedules (results/insects/README.md, "Seventh round"). Each start is
-# ppo_hexapod.yaml (the fifth round), seed from SeedSequence(seed); both stop at 98,304
+# ppo_hexapod_512.yaml (the fifth round), seed from SeedSequence(seed); both stop at 98,304
 # steps (the end of the learned-std phase), and the one whose deterministic gait has
 # the higher margin there (the env's reward) is trained on until the budget is spent,
 # at 884,736 steps of its own: its schedules are those of a 983,040-step run

@@ -38,11 +38,11 @@ groups:
   # ablations at beta 0.9 and 0.95, seeds 0-9: one start on the kept start's schedule
   # (884,736 steps, no selection), and one start of half the budget (two of them would
   # be plain restarts without selection early)
-  - config: configs/ppo_hexapod.yaml
+  - config: configs/ppo_hexapod_512.yaml
     grid: {env.beta: [0.90, 0.95]}
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     set: {name: ppo_hexapod_512_884k, total_steps: 884736}
-  - config: configs/ppo_hexapod.yaml
+  - config: configs/ppo_hexapod_512.yaml
     grid: {env.beta: [0.90, 0.95]}
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     set: {name: ppo_hexapod_512_half, total_steps: 491520}

@@ -3,7 +3,7 @@
 # `make demo` has created .venv): the octopod oracle (creep table --legs 8 and
 # octopod.md), the corners of the ordered encoding (corners.md), the insect-gait sweeps
 # (runs/insects/, runs/insects_bounded/, runs/insects_annealed/, runs/insects_fourth/,
-# runs/insects_fifth/, runs/insects_sixth/ and runs/insects_seventh/, gitignored;
+# runs/insects_fifth/ to runs/insects_eighth/, gitignored;
 # finished runs are skipped, so this resumes), the census of the representation,
 # comparisons, per-seed tables and gait figures, all pasted into README.md.
 set -e
@@ -92,7 +92,7 @@ $C compare $F/ppo_hexapod_lr1e3/beta=0.85 $F/ppo_hexapod_lr1e3/beta=0.9 \
 .venv/bin/python $R/seeds.py $F/ppo_hexapod_lr1e3/beta=0.85/seed_* \
   $F/ppo_hexapod_lr1e3/beta=0.9/seed_* $F/ppo_hexapod_lr1e3/beta=0.95/seed_* \
   > $R/seeds_fourth.md
-# fifth round (configs/ppo_hexapod.yaml: the third round's with 512-env rollouts; README,
+# fifth round (configs/ppo_hexapod_512.yaml: the third round's with 512-env rollouts; README,
 # "Fifth round"): ten seeds per beta, the done-when check (seed 37, beta 0.91) and one
 # seed each contextual, octopod and tight body
 hexapod_round configs/sweep_insects_fifth.yaml runs/insects_fifth ppo_hexapod_512 fifth 0.91 37
@@ -133,4 +133,14 @@ $C compare $B/beta=0.85/seed_1[0-9] $B/beta=0.9/seed_1[0-9] $B/beta=0.95/seed_1[
   --out $R/hexapod_seventh_unused > /dev/null
 .venv/bin/python $R/restarts.py $B/beta=0.85/seed_*/ $B/beta=0.9/seed_*/ \
   $B/beta=0.95/seed_*/ $B/beta=0.89/seed_*/ > $R/restarts_seventh.md
+# eighth round (configs/ppo_hexapod.yaml: the seventh round with three starts;
+# README, "Eighth round"): seeds 0-9 and 10-19 per beta, the done-when check (seed 61,
+# beta 0.92), one seed each contextual, octopod and tight body, every run's choice
+hexapod_round configs/sweep_insects_eighth.yaml runs/insects_eighth ppo_hexapod_three \
+  eighth 0.92 61 'seed_[0-9]'
+T=runs/insects_eighth/ppo_hexapod_three
+$C compare $T/beta=0.85/seed_1[0-9] $T/beta=0.9/seed_1[0-9] $T/beta=0.95/seed_1[0-9] \
+  --out $R/hexapod_eighth_unused > /dev/null
+.venv/bin/python $R/restarts.py $T/beta=0.85/seed_*/ $T/beta=0.9/seed_*/ \
+  $T/beta=0.95/seed_*/ $T/beta=0.92/seed_*/ > $R/restarts_eighth.md
 .venv/bin/python $R/paste.py
