@@ -96,51 +96,43 @@ $C compare $F/ppo_hexapod_lr1e3/beta=0.85 $F/ppo_hexapod_lr1e3/beta=0.9 \
 # "Fifth round"): ten seeds per beta, the done-when check (seed 37, beta 0.91) and one
 # seed each contextual, octopod and tight body
 hexapod_round configs/sweep_insects_fifth.yaml runs/insects_fifth ppo_hexapod_512 fifth 0.91 37
-# sixth round (configs/ppo_hexapod_restarts.yaml: two starts of the fifth round's configuration,
-# the better at 98,304 env steps trained on; README, "Sixth round"): seeds 0-9 per beta
-# as in the earlier rounds, then seeds 10-19 that no earlier round used, the done-when
-# check (seed 41, beta 0.93), one seed each contextual, octopod and tight body, and
-# every run's choice between its two starts; first, what the fifth round's runs played
-# at 98,304 steps
+# A round of restarts runs (sixth to eighth): hexapod_round on seeds 0-9, then seeds
+# 10-19 that no configuration was chosen on, and every run's choice between its starts.
+# Arguments: those of hexapod_round without the seed glob; sets H to the PPO runs.
+restarts_round() {
+  hexapod_round "$@" 'seed_[0-9]'
+  H=$2/$3
+  $C compare $H/beta=0.85/seed_1[0-9] $H/beta=0.9/seed_1[0-9] $H/beta=0.95/seed_1[0-9] \
+    --out $R/hexapod_$4_unused > /dev/null
+  .venv/bin/python $R/restarts.py $H/beta=0.85/seed_*/ $H/beta=0.9/seed_*/ \
+    $H/beta=0.95/seed_*/ $H/beta=$5/seed_*/ > $R/restarts_$4.md
+}
+# sixth round (configs/ppo_hexapod_restarts.yaml: two starts of the fifth round's
+# configuration, the better at 98,304 env steps trained on; README, "Sixth round"):
+# first, what the fifth round's runs played at 98,304 steps; then the round (done-when:
+# seed 41, beta 0.93), the timings at 0.95, a trapped gait, and two ablations (one start
+# on the kept start's schedule, one start of half the budget)
 P=runs/insects_fifth/ppo_hexapod_512
 .venv/bin/python $R/at_step.py 98304 $P/beta=0.85/seed_*/ $P/beta=0.9/seed_*/ \
   $P/beta=0.95/seed_*/ > $R/fifth_at_98304.md
-hexapod_round configs/sweep_insects_sixth.yaml runs/insects_sixth ppo_hexapod_restarts sixth \
-  0.93 41 'seed_[0-9]'
-H=runs/insects_sixth/ppo_hexapod_restarts
-$C compare $H/beta=0.85/seed_1[0-9] $H/beta=0.9/seed_1[0-9] $H/beta=0.95/seed_1[0-9] \
-  --out $R/hexapod_sixth_unused > /dev/null
-.venv/bin/python $R/restarts.py $H/beta=0.85/seed_*/ $H/beta=0.9/seed_*/ \
-  $H/beta=0.95/seed_*/ $H/beta=0.93/seed_*/ > $R/restarts_sixth.md
+restarts_round configs/sweep_insects_sixth.yaml runs/insects_sixth ppo_hexapod_restarts \
+  sixth 0.93 41
 .venv/bin/python $R/phases.py $H/beta=0.95/seed_*/ > $R/phases_sixth.md
 $C evaluate $H/beta=0.95/seed_3 --out $R/gait_hexapod_sixth_trapped > /dev/null
-# its ablations: one start on the kept start's schedule, one start of half the budget
 for abl in 884k half; do
   .venv/bin/python $R/seeds.py runs/insects_sixth/ppo_hexapod_512_$abl/beta=*/seed_*/ \
     > $R/seeds_sixth_$abl.md
 done
 # seventh round (configs/ppo_hexapod_budget.yaml: the sixth round's two starts, the kept
-# one on the schedules of the whole budget; README, "Seventh round"): seeds 0-9 and
-# 10-19 per beta, the done-when check (seed 53, beta 0.89), one seed each contextual,
-# octopod and tight body, every run's choice; first, where the fifth round's runs were
-# at 884,736 steps (the kept start's last step)
+# one on the schedules of the whole budget; README, "Seventh round"): first, where the
+# fifth round's runs were at 884,736 steps (the kept start's last step); then the round
+# (done-when: seed 53, beta 0.89)
 .venv/bin/python $R/at_step.py 884736 $P/beta=0.85/seed_*/ $P/beta=0.9/seed_*/ \
   $P/beta=0.95/seed_*/ > $R/fifth_at_884736.md
-hexapod_round configs/sweep_insects_seventh.yaml runs/insects_seventh ppo_hexapod_budget \
-  seventh 0.89 53 'seed_[0-9]'
-B=runs/insects_seventh/ppo_hexapod_budget
-$C compare $B/beta=0.85/seed_1[0-9] $B/beta=0.9/seed_1[0-9] $B/beta=0.95/seed_1[0-9] \
-  --out $R/hexapod_seventh_unused > /dev/null
-.venv/bin/python $R/restarts.py $B/beta=0.85/seed_*/ $B/beta=0.9/seed_*/ \
-  $B/beta=0.95/seed_*/ $B/beta=0.89/seed_*/ > $R/restarts_seventh.md
-# eighth round (configs/ppo_hexapod.yaml: the seventh round with three starts;
-# README, "Eighth round"): seeds 0-9 and 10-19 per beta, the done-when check (seed 61,
-# beta 0.92), one seed each contextual, octopod and tight body, every run's choice
-hexapod_round configs/sweep_insects_eighth.yaml runs/insects_eighth ppo_hexapod_three \
-  eighth 0.92 61 'seed_[0-9]'
-T=runs/insects_eighth/ppo_hexapod_three
-$C compare $T/beta=0.85/seed_1[0-9] $T/beta=0.9/seed_1[0-9] $T/beta=0.95/seed_1[0-9] \
-  --out $R/hexapod_eighth_unused > /dev/null
-.venv/bin/python $R/restarts.py $T/beta=0.85/seed_*/ $T/beta=0.9/seed_*/ \
-  $T/beta=0.95/seed_*/ $T/beta=0.92/seed_*/ > $R/restarts_eighth.md
+restarts_round configs/sweep_insects_seventh.yaml runs/insects_seventh ppo_hexapod_budget \
+  seventh 0.89 53
+# eighth round (configs/ppo_hexapod.yaml: the seventh round with three starts; README,
+# "Eighth round"; done-when: seed 61, beta 0.92)
+restarts_round configs/sweep_insects_eighth.yaml runs/insects_eighth ppo_hexapod_three \
+  eighth 0.92 61
 .venv/bin/python $R/paste.py
