@@ -52,6 +52,7 @@ __all__ = [
     "atomic_write_json",
     "atomic_write_text",
     "check_owner",
+    "curve_text",
     "find_runs",
     "is_finished",
     "lock_path",
@@ -282,7 +283,8 @@ def write_header(
     atomic_write_json(meta_path, meta)
 
 
-def _csv_text(rows: Sequence[Mapping[str, Any]]) -> str:
+def curve_text(rows: Sequence[Mapping[str, Any]]) -> str:
+    """``progress.csv`` text of ``rows``: the header and one line per row (``CURVE_FIELDS``)."""
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=CURVE_FIELDS, lineterminator="\n")
     w.writeheader()
@@ -318,7 +320,7 @@ class ProgressLog:
         rows: list[dict[str, str]] = []
         if resume_from_steps is not None:
             rows = self._rows_up_to(resume_from_steps, expect_rows)
-        atomic_write_text(path, _csv_text(rows))
+        atomic_write_text(path, curve_text(rows))
         self.rows = len(rows)
         """Rows in the file (those kept on resume and those appended)."""
 

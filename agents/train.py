@@ -40,7 +40,6 @@ where tanh saturates in float32, not exactly as the clipped Gaussian of PPO does
 from __future__ import annotations
 
 import contextlib
-import csv
 import dataclasses
 import hashlib
 import io
@@ -67,13 +66,13 @@ from agents.config import (
 )
 from agents.evaluate import PolicySource, curve_point, final_evaluation
 from agents.runs import (
-    CURVE_FIELDS,
     ProgressLog,
     RunError,
     atomic_write_bytes,
     atomic_write_json,
     atomic_write_text,
     check_owner,
+    curve_text,
     is_finished,
     lock_run,
     read_curve,
@@ -541,7 +540,6 @@ def _make_callback(
                 dynamic_ncols=True,
             )
             self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * cfg.log.eval_every
-            self.logged_at = -1
             every = cfg.log.checkpoint_every
             self.next_ckpt = (self.num_timesteps // every + 1) * every if every else math.inf
             if self.num_timesteps == 0:
@@ -560,7 +558,6 @@ def _make_callback(
             row.update(env_steps=self.num_timesteps, wall_time=round(self._wall(), 3))
             row["train_reward_mean"] = "" if math.isnan(mean) else mean
             log.append(row)
-            self.logged_at = self.num_timesteps
             if row["success"] and state["first_success"] is None:
                 state["first_success"] = (self.num_timesteps, self._wall())
             self.bar.set_postfix(ratio=f"{row['ratio_min']:.3f}", seq=row["sequences"])
@@ -588,13 +585,14 @@ def _make_callback(
         def _on_rollout_start(self) -> None:
             # parameters are those after the last update; the next rollout starts here
             _set_log_std(self.model, cfg, state)
-            if self.num_timesteps >= self.next_eval:
+            due = self.num_timesteps >= self.next_eval
+            if due:
                 self._log_row()
                 self.next_eval = (self.num_timesteps // cfg.log.eval_every + 1) * (
                     cfg.log.eval_every
                 )
             if self.num_timesteps >= until:  # stop before this rollout steps the envs
-                if self.logged_at != self.num_timesteps:
+                if not due:  # the selection reads the curve at this step
                     self._log_row()
                 self._save_checkpoint()
                 self.bar.close()
@@ -900,8 +898,4 @@ def _shift_curve(src: Path, dst: Path, steps: int, wall: float) -> None:
     for r in rows:
         r["env_steps"] = str(int(r["env_steps"]) + steps)
         r["wall_time"] = str(round(float(r["wall_time"]) + wall, 3))
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(CURVE_FIELDS), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    atomic_write_text(dst, buf.getvalue())
+    atomic_write_text(dst, curve_text(rows))

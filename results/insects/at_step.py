@@ -11,20 +11,18 @@ among those that did not.
 
 from __future__ import annotations
 
-import csv
 import json
 import sys
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from tables import print_header, runs_or_usage
+from tables import curve_row_at, print_header, runs_or_usage
 
 
 def _row(run: Path, steps: int) -> tuple[float, int, bool, float, str]:
     ev: dict[str, Any] = json.loads((run / "evaluation.json").read_text(encoding="utf-8"))
-    with open(run / "progress.csv", newline="", encoding="utf-8") as fh:
-        at = [r for r in csv.DictReader(fh) if r["env_steps"] == str(steps)][-1]
+    at = curve_row_at(run, steps)
     beta = float(ev["points"][0]["beta"]) if len(ev["points"]) == 1 else float("nan")
     margin = float(at["margin_mean"])
     line = (

@@ -14,20 +14,13 @@ the selection compared the margins themselves (the same order at one beta).
 
 from __future__ import annotations
 
-import csv
 import json
 import sys
 from collections import Counter, defaultdict
 from pathlib import Path
 from typing import Any
 
-from tables import print_header, runs_or_usage
-
-
-def _at(candidate: Path, steps: int) -> dict[str, str]:
-    with open(candidate / "progress.csv", newline="", encoding="utf-8") as fh:
-        rows = [r for r in csv.DictReader(fh) if r["env_steps"] == str(steps)]
-    return rows[-1]
+from tables import curve_row_at, print_header, runs_or_usage
 
 
 def _row(run: Path) -> tuple[float, int, str, bool, bool, list[str]]:
@@ -36,7 +29,7 @@ def _row(run: Path) -> tuple[float, int, str, bool, bool, list[str]]:
     beta = float(ev["points"][0]["beta"]) if len(ev["points"]) == 1 else float("nan")
     cells, seqs = [], []
     for c in sel["candidates"]:
-        row = _at(run / "candidates" / f"seed_{c['seed']}", int(c["env_steps"]))
+        row = curve_row_at(run / "candidates" / f"seed_{c['seed']}", int(c["env_steps"]))
         seqs.append(row["sequences"])
         mark = "**" if c["seed"] == sel["kept_seed"] else ""
         cells.append(f"{mark}{row['sequences']} {float(row['ratio_min']):.3f}{mark}")

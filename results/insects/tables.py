@@ -3,8 +3,10 @@ the header of a generated Markdown table."""
 
 from __future__ import annotations
 
+import csv
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 
 def runs_or_usage(argv: Sequence[str], script: str, usage: str = "RUN_DIR [RUN_DIR ...]") -> bool:
@@ -21,3 +23,9 @@ def print_header(script: str, columns: Sequence[str]) -> None:
     print()
     print("| " + " | ".join(columns) + " |")
     print("|" + "---|" * len(columns))
+
+
+def curve_row_at(run: Path, steps: int) -> dict[str, str]:
+    """The last row of ``run``'s ``progress.csv`` at ``steps`` env steps."""
+    with open(run / "progress.csv", newline="", encoding="utf-8") as fh:
+        return [r for r in csv.DictReader(fh) if r["env_steps"] == str(steps)][-1]
