@@ -448,6 +448,12 @@ class WalkSpec:
     start: str = _setting("random", "str", 'starting posture: "random" or "center"')
     margin_floor: float = _setting(-1.0, "float", "floor of the score (<= 0)")
     full_info: bool = _setting(False, "bool", "cycle keys of the info at every step")
+    overlap_ok: bool = _setting(
+        False,
+        "bool",
+        "accept overlapping same-side workspaces (interference, Eq. 50-51, is then not "
+        "prevented: for replaying gaits checked for it, ``replay_gait``)",
+    )
 
     def __post_init__(self) -> None:
         for name, value in _walk_checks(self).items():
@@ -479,14 +485,14 @@ def _walk_checks(spec: WalkSpec) -> dict[str, Any]:
     geo = LegGeometry.default(n) if geo is None else geo
     if geo.n_legs != n:
         raise SettingError("geometry", f"geometry has {geo.n_legs} legs but n_legs = {n}")
-    for i in range(1, n + 1):
-        for j in range(i + 2, n + 1, 2):  # same side, i ahead of j
-            if geo.workspace(i)[0] < geo.workspace(j)[1]:
-                raise SettingError(
-                    "geometry",
-                    f"workspaces of legs {i} and {j} overlap along x; the walking env needs "
-                    "disjoint same-side workspaces (no interference, Eq. 50-51)",
-                )
+    out["overlap_ok"] = _flag("overlap_ok", spec.overlap_ok)
+    overlap = geo.same_side_overlap()
+    if overlap is not None and not out["overlap_ok"]:
+        raise SettingError(
+            "geometry",
+            f"workspaces of legs {overlap[0]} and {overlap[1]} overlap along x; the walking env "
+            "needs disjoint same-side workspaces (no interference, Eq. 50-51)",
+        )
     out["geometry"] = geo
     out["warmup"] = _number("warmup", spec.warmup)
     if out["warmup"] < 0.0:

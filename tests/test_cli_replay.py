@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from creep_env.cli import main
+from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.oracle import rank_sequences
 from creep_env.paper import eq78_gait
@@ -50,7 +51,8 @@ def test_replay_eq78_at_the_longest_stroke(
     [
         (["--cycles", "x"], "not an integer"),
         (["--cycles", "0"], ">= 1"),
-        (["--stride", "5"], "does not fit"),
+        (["--stride", "5", "--geometry", "default"], "does not fit"),
+        (["--geometry", "/nonexistent/g.json"], "g.json"),
         (["--stride", "nan"], "finite"),
     ],
 )
@@ -61,3 +63,64 @@ def test_replay_bad_input_is_one_line_exit_2(
     assert main(["replay", path, *extra]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+@pytest.mark.parametrize("stride", [1.0, 1.5])
+def test_replay_walks_every_table_gait(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], stride: float
+) -> None:
+    """Every gait ``creep table --json`` prints (all six sequences, three betas) walks in
+    the env, its workspaces widened where needed, and its return is the exact margin."""
+    assert main(["table", "--json", "--beta", "0.8", "0.9", "0.95"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert len(rows) == 18
+    n_widened = 0
+    for row in rows:
+        path = _write(tmp_path, json.dumps(row["gait"]))
+        assert main(["replay", path, "--json", "--stride", str(stride)]) == 0
+        rep = json.loads(capsys.readouterr().out)
+        assert rep["return"] == pytest.approx(stride * row["oracle_margin"], abs=1e-9)
+        assert rep["sequence"] == row["sequence"] and rep["periodic"] and not rep["fell"]
+        geo = LegGeometry.from_dict(rep["geometry"])
+        gait = GaitFormula.from_dict(row["gait"])
+        for leg in range(1, 5):  # every stroke inside its (widened) workspace
+            lo, hi = geo.workspace(leg)
+            top = stride * gait.gamma[leg - 1]
+            assert lo - 1e-12 <= top - stride * gait.beta[0] and top <= hi + 1e-12
+            was = LegGeometry.default(4).workspace(leg)
+            assert (str(leg) in rep["widened"]) == (geo.workspace(leg) != was)
+        n_widened += bool(rep["widened"])
+    assert n_widened >= 12  # 1342, 1432, 1324, 1234 at each beta do not fit [0, 2] / [-2, 0]
+
+
+def test_replay_says_which_workspaces_it_widened(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    ranked = {r.sequence: r for r in rank_sequences(4, 0.8, None)}
+    gait = ranked["1324"].gait
+    assert gait is not None
+    path = _write(tmp_path, gait.to_json())
+    assert main(["replay", path]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("workspaces widened to fit the gait")
+    assert "leg 1: [0, 2] -> [-0.2, 2]" in out and "leg 3" not in out
+    assert main(["replay", path, "--geometry", "default"]) == 2
+    assert "leg 1's stroke [-0.2, 0.6] does not fit its workspace [0, 2]" in capsys.readouterr().err
+    geo = tmp_path / "geo.json"
+    geo.write_text(json.dumps({"hip_x": [0.9, 0.9, -0.8, -0.8], "reach": 1.2}), encoding="utf-8")
+    assert main(["replay", path, "--geometry", str(geo), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["widened"] == {} and rep["return"] == pytest.approx(-0.2, abs=1e-9)
+
+
+def test_replay_refuses_an_interfering_gait_in_overlapping_workspaces(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Leg 3 placed where leg 1 still stands passes it (Eq. 50-51): with widened,
+    overlapping workspaces the env would not stop that, so the replay refuses it."""
+    crawl = eq78_gait(0.8).to_dict()
+    crawl["gamma"][2] = crawl["gamma"][0]
+    path = _write(tmp_path, json.dumps(crawl))
+    assert main(["replay", path]) == 2
+    err = capsys.readouterr().err
+    assert "the gait interferes (Eq. 50-51" in err and err.count("\n") == 1

@@ -4,7 +4,9 @@ The scripted controller (``creep_env.envs.walk.GaitController``) lifts every foo
 the formula lifts it and places it where the formula places it; the episode return
 (the minimum longitudinal margin over the scored window, in the env's units) is printed
 next to ``stride * min_longitudinal_margin`` of the formula. They agree to 1e-9 for
-every creeping gait that fits the workspaces (``tests/test_walk.py``).
+every creeping gait (``tests/test_walk.py``, ``tests/test_cli_replay.py``). Without
+``--geometry`` the machine's default workspaces are widened to fit the gait
+(``fit_geometry``) and the output says which legs' workspaces changed.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import json
 from typing import Any
 
 from creep_env.gait import GaitError
+from creep_env.geometry import LegGeometry
 
 __all__ = ["register"]
 
@@ -27,22 +30,46 @@ def _number(text: str, name: str, kind: type) -> Any:
     return value
 
 
+def _widening_lines(geo: LegGeometry, widened: dict[int, tuple[float, float]]) -> list[str]:
+    """One line per leg whose workspace ``fit_geometry`` widened: old -> new."""
+    lines = []
+    for leg, (lo, hi) in sorted(widened.items()):
+        new_lo, new_hi = geo.workspace(leg)
+        lines.append(f"  leg {leg}: [{lo:g}, {hi:g}] -> [{new_lo:.6g}, {new_hi:.6g}]")
+    return lines
+
+
 def _cmd_replay(args: argparse.Namespace) -> int:
-    from creep_env.cli.core import read_gait
-    from creep_env.envs.walk import replay_gait
+    from creep_env.cli.core import read_gait, read_geometry
+    from creep_env.envs.walk import fit_geometry, replay_gait
 
     gait = read_gait(args.file)
     cycles = _number(args.cycles, "--cycles", int)
     if cycles < 1:
         raise GaitError(f"--cycles {cycles} must be >= 1")
     stride = _number(args.stride, "--stride", float)
-    res = replay_gait(gait, stride=stride, cycles=cycles)
+    widened: dict[int, tuple[float, float]] = {}
+    if args.geometry is None:
+        geo, widened = fit_geometry(gait, stride)
+    elif args.geometry == "default":
+        geo = LegGeometry.default(gait.n_legs)
+    else:
+        geo = read_geometry(args.geometry)
+    res = replay_gait(gait, stride=stride, cycles=cycles, geometry=geo)
     rep = res.to_dict()
     rep["stride"] = stride
     rep["cycles"] = cycles
+    rep["geometry"] = geo.to_dict()
+    rep["widened"] = {
+        str(leg): {"from": list(old), "to": list(geo.workspace(leg))}
+        for leg, old in sorted(widened.items())
+    }
     if args.json:
         print(json.dumps(rep, indent=2, allow_nan=False))
         return 0
+    if widened:
+        print("workspaces widened to fit the gait (--geometry default to refuse instead):")
+        print("\n".join(_widening_lines(geo, widened)))
     m = rep["margin_longitudinal"]
     print(
         f"sequence             {res.sequence or '-'}   periodic={'yes' if res.periodic else 'no'}"
@@ -65,7 +92,9 @@ def register(sub: Any) -> None:
         help="run a gait formula step by step in the walking env",
         description="Run a regular gait formula (JSON, keys beta, gamma, delta, phi) in "
         "creep_env/CreepingGaitWalk-v0 with the scripted controller and print the episode "
-        "return next to the formula's exact minimum longitudinal margin.",
+        "return next to the formula's exact minimum longitudinal margin. The default "
+        "workspaces are widened to fit the gait (the output names the legs), unless "
+        "--geometry is given.",
     )
     p.add_argument("file", nargs="?", default="-", help="JSON file, or - for stdin (default)")
     p.add_argument("--cycles", default="3", metavar="N", help="cycles to walk (default 3)")
@@ -76,8 +105,16 @@ def register(sub: Any) -> None:
         help="stride in env units (default 1); the env's swing is L (1 - beta)",
     )
     p.add_argument(
+        "--geometry",
+        default=None,
+        metavar="FILE",
+        help="LegGeometry JSON of the walking machine (env length units), or 'default'; "
+        "without it the default workspaces are widened to fit the gait",
+    )
+    p.add_argument(
         "--json",
         action="store_true",
-        help="print JSON: return, margin_longitudinal, sequence, periodic, fell, steps",
+        help="print JSON: return, margin_longitudinal, sequence, periodic, fell, steps, "
+        "stride, cycles, geometry, widened (leg: from, to)",
     )
     p.set_defaults(handler=_cmd_replay)

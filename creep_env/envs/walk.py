@@ -34,8 +34,8 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from creep_env.envs.walk_kernel import WalkState
-from creep_env.gait import GaitError, GaitFormula
-from creep_env.geometry import LegGeometry
+from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
+from creep_env.geometry import LegGeometry, regular_min_clearance
 from creep_env.spec import WalkSpec, arguments_table, with_arguments_table
 
 __all__ = [
@@ -44,6 +44,7 @@ __all__ = [
     "ReplayResult",
     "WalkTask",
     "cycle_summary",
+    "fit_geometry",
     "replay_gait",
     "walk_optimum",
 ]
@@ -608,6 +609,29 @@ class GaitController:
         return self.lift_point[i], self.land[i]
 
 
+def fit_geometry(
+    gait: GaitFormula, stride: float = 1.0, geometry: LegGeometry | None = None
+) -> tuple[LegGeometry, dict[int, tuple[float, float]]]:
+    """``geometry`` (None: ``LegGeometry.default``) widened just enough that every leg's
+    stroke ``stride * [gamma_i - beta, gamma_i]`` fits its workspace and with the gait's
+    lateral offset, and ``{leg: (lo, hi)}`` of the legs whose workspace changed (their old
+    one). Same-side workspaces may then overlap: ``replay_gait`` checks the gait for
+    interference (Eq. 50-51) instead."""
+    base = LegGeometry.default(gait.n_legs) if geometry is None else geometry
+    b, L = gait.beta[0], stride
+    hips, reach, changed = [], [], {}
+    for leg in range(1, gait.n_legs + 1):
+        lo, hi = base.workspace(leg)
+        g = gait.gamma[leg - 1]
+        new_lo, new_hi = min(lo, L * (g - b)), max(hi, L * g)
+        if (new_lo, new_hi) != (lo, hi):
+            changed[leg] = (lo, hi)
+        hips.append(0.5 * (new_lo + new_hi))
+        reach.append(0.5 * (new_hi - new_lo))
+    half_width = abs(gait.delta[0]) if gait.delta[0] != 0.0 else base.half_width
+    return LegGeometry(hips, reach, half_width), changed
+
+
 @dataclass(frozen=True)
 class ReplayResult:
     """A gait formula run by ``GaitController``: the episode return and the formula's margin."""
@@ -644,7 +668,10 @@ def replay_gait(
     """Run ``gait`` for ``cycles`` cycles in the walking env (no warm-up: the controller
     starts on the gait) and return its episode return next to ``stride *
     min_longitudinal_margin(gait)`` (the formula's exact margin in the env's units).
-    ``margin_floor``: the env's (None: its default)."""
+    ``geometry``: the env's, in its length units (None: the default; ``fit_geometry``
+    widens one to fit the gait); where same-side workspaces overlap the gait must not
+    interfere (Eq. 50-51), as the env then does not prevent it. ``margin_floor``: the
+    env's (None: its default)."""
     from creep_env.margins import min_longitudinal_margin
 
     cycles = count_arg("cycles", cycles, 1)
@@ -655,8 +682,22 @@ def replay_gait(
     if not 0.0 < beta_env < 1.0:
         raise GaitError(f"stride {L:g} gives the env a swing outside (0, 1); beta_env = {beta_env}")
     floor: dict[str, Any] = {} if margin_floor is None else {"margin_floor": margin_floor}
+    overlap = geometry is not None and geometry.same_side_overlap() is not None
+    if overlap and gait.is_regular:
+        clearance = float(regular_min_clearance([gait.beta[0]], [gait.gamma], [gait.phi])[0])
+        if clearance < -EVENT_TOL:
+            raise GaitError(
+                f"the gait interferes (Eq. 50-51: a hind foot passes the one ahead of it by "
+                f"{-clearance:.3g} strides), so its legs' workspaces cannot overlap"
+            )
     env = CreepingGaitWalkEnv(
-        beta=beta_env, n_legs=gait.n_legs, geometry=geometry, warmup=0.0, window=cycles * L, **floor
+        beta=beta_env,
+        n_legs=gait.n_legs,
+        geometry=geometry,
+        warmup=0.0,
+        window=cycles * L,
+        overlap_ok=overlap,
+        **floor,
     )
     ctl = GaitController(gait, env.task, L)
     env.reset(options=ctl.start())
