@@ -40,6 +40,7 @@ from agents.runs import (
     lock_run,
     write_header,
 )
+from creep_env.extras import needs_extra
 
 __all__ = ["run_baseline"]
 
@@ -50,7 +51,8 @@ class _Search:
     """Budget accounting, best-so-far and the learning curve shared by the searches."""
 
     def __init__(self, cfg: ExperimentConfig, run_dir: Path, quiet: bool) -> None:
-        from tqdm import tqdm
+        with needs_extra("train", "the progress bar"):
+            from tqdm import tqdm
 
         self.cfg = cfg
         self.task = make_task(cfg)
@@ -146,7 +148,8 @@ def random_search(search: _Search) -> None:
 
 def cma_search(search: _Search) -> None:
     """CMA-ES with restarts until the budget is spent (see the module docstring)."""
-    import cma
+    with needs_extra("train", "the cma baseline"):
+        import cma
 
     cfg = search.cfg
     rng = np.random.default_rng(cfg.seed)

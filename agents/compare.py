@@ -29,6 +29,7 @@ from typing import Any
 
 from agents.config import WALK_ENV_ID
 from agents.runs import RunError, atomic_write_json, atomic_write_text, find_runs, read_curve
+from creep_env.extras import needs_extra
 
 __all__ = ["GroupSummary", "compare_runs", "load_run", "summarise"]
 
@@ -284,7 +285,8 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
     if any(r.n_legs != 4 for r in runs):
         _plot_margin_vs_beta_oracle(runs, path)
         return
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -359,7 +361,8 @@ def _runner_up(n: int, geometry: Any, beta: float, best: float) -> float:
 def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
     """The oracle's best margin against beta for every (legs, body) among the runs, its
     best sequences named, and every run's evaluated points."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -424,7 +427,8 @@ def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
 
 def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
     """Worst margin / optimum against env steps: median and interquartile band per group."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

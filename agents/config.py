@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from creep_env.extras import needs_extra, require
+
 __all__ = [
     "WALK_ENV_ID",
     "BaselineConfig",
@@ -738,10 +740,8 @@ def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
 
 
 def _yaml() -> Any:
-    try:
+    with needs_extra("train", "reading configs"):
         import yaml
-    except ModuleNotFoundError:  # pragma: no cover - pyyaml is in the [train] extra
-        raise ConfigError("reading configs needs PyYAML: pip install 'creep_env[train]'") from None
     return yaml
 
 
@@ -925,10 +925,9 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
     finally:
         env.close()
     if cfg.algo == "cma":
-        try:
-            import cma  # noqa: F401
-        except ModuleNotFoundError:
-            raise ConfigError(f"{_where('algo', source)}: cma needs the cma package") from None
+        require("train", f"{_where('algo', source)}: cma", "cma")
+    if cfg.log.tensorboard and cfg.algo in RL_ALGOS:
+        require("train", f"{_where('log.tensorboard', source)}: TensorBoard logs", "tensorboard")
 
 
 def dump_config(cfg: ExperimentConfig, path: str | Path) -> None:

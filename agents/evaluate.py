@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from agents.config import RL_ALGOS, ExperimentConfig, config_to_dict
 from agents.runs import EVALUATION, atomic_write_json, atomic_write_text
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import min_longitudinal_margin
@@ -294,7 +295,8 @@ def plot_gaits(
     """The learned gait (left) next to Eq. 78's crawl (right; for other than four legs the
     oracle's best gait in the task's body, e.g. the hexapod wave gait 164253) at up to
     ``max_rows`` betas, each drawn by the environment's renderer."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

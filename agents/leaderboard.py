@@ -42,6 +42,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from creep_env.extras import MissingExtra, needs_extra, require
+
 __all__ = ["bootstrap_ci", "collect_runs", "iqm", "main", "task_of"]
 
 ALGO_ORDER = ("ppo", "a2c", "sac", "td3", "cma", "random", "oracle")
@@ -239,7 +241,8 @@ def markdown(summary: dict[str, Any], budgets: dict[str, int]) -> str:
 
 def figure(summary: dict[str, Any], path: Path) -> None:
     """IQM and 95% interval per id (rows) and algorithm (colours)."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -285,6 +288,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("roots", nargs="+", type=Path, help="folders holding finished runs")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     args = p.parse_args(argv)
+    try:
+        require("train", "the leaderboard figure", "matplotlib")
+    except MissingExtra as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     missing = [r for r in args.roots if not r.is_dir()]
     if missing:
         print(f"error: no such folder: {missing[0]}", file=sys.stderr)

@@ -31,6 +31,7 @@ from typing import Any
 
 from agents.runs import is_finished
 from agents.sweep_spec import RunResult, RunSpec, SweepError
+from creep_env.extras import needs_extra
 
 __all__ = ["RayExecutor"]
 
@@ -114,10 +115,8 @@ class RayExecutor:
         """Submit every spec as a task; yield results as they finish (any order)."""
         if not specs:
             return
-        try:
+        with needs_extra("ray", "--backend ray"):
             import ray
-        except ModuleNotFoundError:
-            raise SweepError("--backend ray needs Ray: pip install 'creep_env[ray]'") from None
         started = self._init(ray)
         task = ray.remote(num_cpus=self.cpus_per_run, max_retries=0)(_run_packed)
         pending: dict[Any, RunSpec] = {}

@@ -75,7 +75,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if os.environ.get("CREEP_TRACEBACK"):
             raise
         message = " ".join(str(exc).split()) or type(exc).__name__
-        kind = "" if isinstance(exc, CommandError | ValueError | OSError) else "internal error: "
+        from creep_env.extras import MissingExtra  # here: the CLI starts without gymnasium
+
+        known = CommandError | ValueError | OSError | MissingExtra
+        kind = "" if isinstance(exc, known) else "internal error: "
         print(f"creep {args.command}: error: {kind}{message}", file=sys.stderr)
         return 2
     return status

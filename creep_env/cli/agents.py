@@ -22,15 +22,9 @@ class AgentsCommandError(ValueError):
 
 
 def _need_train_extra() -> None:
-    try:
-        import stable_baselines3  # noqa: F401
-        import torch  # noqa: F401
-        import yaml  # noqa: F401
-    except ModuleNotFoundError as exc:
-        raise AgentsCommandError(
-            f"this command needs the [train] extra ({exc.name} is missing): "
-            "pip install 'creep_env[train]'"
-        ) from None
+    from creep_env.extras import require
+
+    require("train", "this command", "stable_baselines3", "torch", "yaml", "tqdm")
 
 
 def _argv(args: argparse.Namespace) -> list[str]:

@@ -15,12 +15,9 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    try:
-        import yaml  # noqa: F401
-    except ModuleNotFoundError:
-        raise ValueError(
-            "creep sweep needs the [train] extra: pip install 'creep_env[train]'"
-        ) from None
+    from creep_env.extras import require
+
+    require("train", "creep sweep", "yaml")
     from agents.sweep import expand, load_sweep, make_executor, run_sweep
 
     if args.dry_run:

@@ -16,13 +16,16 @@ import math
 from typing import Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.patches import FancyArrowPatch, Polygon
 from numpy.typing import NDArray
 
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitFormula
 from creep_env.margins import margin_trace, support_phases
+
+with needs_extra("plot", "rendering (render_mode='rgb_array')"):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import FancyArrowPatch, Polygon
 
 __all__ = ["ansi_summary", "render_blank", "render_gait"]
 

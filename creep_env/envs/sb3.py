@@ -26,10 +26,17 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
 from creep_env.envs.vector import CreepingGaitVectorEnv
+from creep_env.extras import needs_extra
 from creep_env.gait import sequence_string
+
+with needs_extra("train", "the stable-baselines3 vector env"):
+    from stable_baselines3.common.vec_env.base_vec_env import (
+        VecEnv,
+        VecEnvIndices,
+        VecEnvStepReturn,
+    )
 
 __all__ = ["CreepingGaitSB3VecEnv"]
 

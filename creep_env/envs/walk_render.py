@@ -12,12 +12,15 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.patches import Polygon, Rectangle
 from numpy.typing import NDArray
 
+from creep_env.extras import needs_extra
 from creep_env.margins import convex_hull, longitudinal_margin
+
+with needs_extra("plot", "rendering (render_mode='rgb_array')"):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Polygon, Rectangle
 
 __all__ = ["render_walk"]
 

@@ -19,10 +19,13 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 from creep_env.envs.sb3 import BatchVecEnv
 from creep_env.envs.walk_vector import CreepingGaitWalkVectorEnv
+from creep_env.extras import needs_extra
+
+with needs_extra("train", "the stable-baselines3 vector env"):
+    from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 __all__ = ["CreepingGaitWalkSB3VecEnv"]
 

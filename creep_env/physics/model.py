@@ -26,13 +26,16 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitError
 from creep_env.geometry import LegGeometry
 from creep_env.margins import longitudinal_margin, static_margin
+
+with needs_extra("physics", "MuJoCo physics (CreepingGaitMujoco-v0, creep probe / walk / render)"):
+    import mujoco
 
 __all__ = [
     "CONTACT_GAP_M",

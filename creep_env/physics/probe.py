@@ -41,13 +41,16 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.margins import longitudinal_margin, static_margin
 from creep_env.physics.model import GRAVITY_M_PER_S2, Machine, MachineSpec, build_inertia
 from creep_env.physics.trajectory import foot_targets, min_jerk
+
+with needs_extra("physics", "MuJoCo physics (CreepingGaitMujoco-v0, creep probe / walk / render)"):
+    import mujoco
 
 __all__ = [
     "AUTO_HOLD_CAP_S",

@@ -21,14 +21,17 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.margins import convex_hull, longitudinal_margin
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.walk import PERIOD_S, WalkResult, walk
+
+with needs_extra("physics", "MuJoCo physics (CreepingGaitMujoco-v0, creep probe / walk / render)"):
+    import mujoco
 
 __all__ = [
     "VIDEO_FPS",
@@ -220,7 +223,8 @@ def draw_labels(
 ) -> npt.NDArray[np.uint8]:
     """``frame`` with leg numbers beside ``points_px`` (row ``i``: leg ``i + 1``) and
     ``caption`` in a box at the top left."""
-    from PIL import Image, ImageDraw
+    with needs_extra("physics", "drawing video frames"):
+        from PIL import Image, ImageDraw
 
     img = Image.fromarray(frame)
     draw = ImageDraw.Draw(img, "RGBA")
@@ -263,7 +267,8 @@ def walk_caption(gait: GaitFormula, t: float, machine: Machine, period_s: float)
 
 
 def _font(size: int) -> Any:
-    from PIL import ImageFont
+    with needs_extra("physics", "drawing video frames"):
+        from PIL import ImageFont
 
     try:
         return ImageFont.load_default(size=size)
@@ -283,7 +288,8 @@ def annotate(
     hip to foot, feet on the floor filled and lifted ones open, the measured
     support pattern (green with the COG inside, red outside) and the COG (yellow),
     forward up."""
-    from PIL import Image, ImageDraw
+    with needs_extra("physics", "drawing video frames"):
+        from PIL import Image, ImageDraw
 
     img = Image.fromarray(frame)
     draw = ImageDraw.Draw(img, "RGBA")
@@ -294,7 +300,8 @@ def annotate(
 
 
 def _draw_inset(img: Any, machine: Machine, font: Any) -> None:
-    from PIL import Image, ImageDraw
+    with needs_extra("physics", "drawing video frames"):
+        from PIL import Image, ImageDraw
 
     w, h = img.size
     side = int(INSET_FRACTION * h)
@@ -354,7 +361,8 @@ def write_video(frames: Sequence[npt.NDArray[np.uint8]], path: str | Path, fps: 
     The format follows the suffix (``.mp4`` or ``.gif``); a bad suffix or frame rate
     raises ``GaitError`` (a ``ValueError``), a failure to write ``RenderError``.
     """
-    import imageio.v2 as iio
+    with needs_extra("physics", "writing videos"):
+        import imageio.v2 as iio
 
     out = Path(path)
     suffix = out.suffix.lower()

@@ -41,13 +41,16 @@ import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.margins import longitudinal_margin, min_longitudinal_margin
 from creep_env.physics.trajectory import foot_motion
+
+with needs_extra("physics", "MuJoCo physics (CreepingGaitMujoco-v0, creep probe / walk / render)"):
+    import mujoco
 
 __all__ = [
     "ROBOTS",
