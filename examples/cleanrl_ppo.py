@@ -22,10 +22,14 @@ printed: ``{"env_id", "seed", "env_steps", "wall_time", "train_score", "eval_sco
 from __future__ import annotations
 
 import argparse
+import ast
 import dataclasses
+import inspect
+import itertools
 import json
 import random
 import time
+import typing
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -85,18 +89,61 @@ class Args:
     """episodes of the final deterministic evaluation"""
 
 
+_TRUE, _FALSE = ("true", "yes", "1"), ("false", "no", "0")
+
+
+def _boolean(text: str) -> bool:
+    """``true/yes/1`` or ``false/no/0`` (any case); anything else is a usage error."""
+    if text.lower() in _TRUE + _FALSE:
+        return text.lower() in _TRUE
+    raise argparse.ArgumentTypeError(f"{text!r} is not a boolean: use true or false")
+
+
+def _or_none(kind: type) -> Any:
+    """A parser of ``kind`` that also takes ``none`` (for ``X | None`` fields)."""
+
+    def parse(text: str) -> Any:
+        return None if text.lower() == "none" else kind(text)
+
+    parse.__name__ = f"{kind.__name__} or none"  # argparse's "invalid ... value" names it
+    return parse
+
+
+def _field_docs() -> dict[str, str]:
+    """The docstring under each field of ``Args`` (what tyro shows in ``--help``)."""
+    (cls,) = ast.parse(inspect.getsource(Args)).body
+    assert isinstance(cls, ast.ClassDef)
+    docs = {}
+    for stmt, nxt in itertools.pairwise(cls.body):
+        if not (isinstance(stmt, ast.AnnAssign) and isinstance(stmt.target, ast.Name)):
+            continue
+        if isinstance(nxt, ast.Expr) and isinstance(nxt.value, ast.Constant):
+            docs[stmt.target.id] = str(nxt.value.value)
+    return docs
+
+
 def parse_args(argv: Sequence[str] | None = None) -> Args:
-    """``Args`` from the command line (a tyro-like parser from the dataclass fields)."""
+    """``Args`` from the command line: one ``--kebab-case`` option per field, typed by its
+    annotation (``X | None`` fields take ``none``, booleans ``true`` / ``false``).
+
+    Our own argparse rather than tyro (CleanRL's parser): tyro would be a dependency of
+    one example for these ~40 lines."""
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    hints, docs = typing.get_type_hints(Args), _field_docs()
     for f in dataclasses.fields(Args):
-        flag = "--" + f.name.replace("_", "-")
-        default = f.default
-        if isinstance(default, bool):
-            p.add_argument(flag, type=lambda s: s.lower() in ("1", "true", "yes"), default=default)
-        elif f.name == "target_kl":
-            p.add_argument(flag, type=float, default=default)
-        else:
-            p.add_argument(flag, type=type(default), default=default)
+        kind, parse, metavar = hints[f.name], hints[f.name], None
+        options = [a for a in typing.get_args(kind) if a is not type(None)]
+        if len(options) == 1 and type(None) in typing.get_args(kind):
+            parse, metavar = _or_none(options[0]), f"{options[0].__name__.upper()}|none"
+        elif kind is bool:
+            parse, metavar = _boolean, "true|false"
+        p.add_argument(
+            "--" + f.name.replace("_", "-"),
+            type=parse,
+            default=f.default,
+            metavar=metavar,
+            help=f"{docs.get(f.name, '')} (default: {f.default})",
+        )
     return Args(**vars(p.parse_args(argv)))
 
 
