@@ -20,8 +20,10 @@ rliable's definition) with a 95% percentile-bootstrap interval over seeds (10,00
 resamples, fixed seed), the mean, the success rate, the median steps and wall time to
 99% over the seeds that got there. Per algorithm over ids: the IQM of all (id, seed)
 scores with a stratified bootstrap (seeds resampled within each id), again as rliable.
-rliable itself is not a dependency: it pulls arch, statsmodels and seaborn for these
-few lines.
+rliable itself is not a dependency: it pulls arch (and statsmodels), seaborn, pandas
+and absl-py for these few lines. ``scipy.stats.bootstrap`` (percentile method, one
+sample per stratum) draws the same resamples and gives the same intervals to 1e-16
+(``tests/test_leaderboard.py``), but it refuses strata of one run.
 
 Outputs in ``--out``: ``leaderboard.md``, ``leaderboard.json``, ``runs.csv`` (one row per
 run) and ``leaderboard.png`` (IQM and interval per id and algorithm).
@@ -65,6 +67,7 @@ def bootstrap_ci(
 ) -> tuple[float, float]:
     """95% percentile interval of the IQM over all values, resampling with replacement
     within each group (stratified bootstrap; one group: the plain bootstrap)."""
+    # Ours, not scipy.stats.bootstrap: equal intervals, but scipy refuses one-run groups.
     from scipy.stats import trim_mean
 
     rng = np.random.default_rng(seed)

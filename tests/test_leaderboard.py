@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from numpy.typing import NDArray
 
 from agents.leaderboard import bootstrap_ci, iqm, main, task_of
 from creep_env.envs import CONTEXT_ENV_ID, ENV_ID, HEXAPOD_ENV_ID, RAW_ENV_ID
@@ -27,6 +28,30 @@ def test_bootstrap_interval_covers_and_is_stratified() -> None:
     assert lo < iqm(x) < hi and hi - lo < 0.1
     assert bootstrap_ci([[1.0] * 5, [0.0] * 5]) == (pytest.approx(0.5), pytest.approx(0.5))
     assert bootstrap_ci([[0.2, 0.4]]) == bootstrap_ci([[0.2, 0.4]])  # fixed seed
+
+
+def test_bootstrap_is_scipys_percentile_bootstrap_with_strata() -> None:
+    """The same resamples as ``scipy.stats.bootstrap`` (one sample per stratum, drawn in
+    order from the same generator), so the same interval; ours also takes one-run strata."""
+    from scipy.stats import bootstrap, trim_mean
+
+    def pooled_iqm(*groups: NDArray[np.float64], axis: int = -1) -> NDArray[np.float64]:
+        return np.asarray(trim_mean(np.concatenate(groups, axis=axis), 0.25, axis=axis))
+
+    rng = np.random.default_rng(1)
+    for sizes in ([5], [5, 5, 5], [3, 7], [2, 10, 4]):
+        groups = [rng.uniform(0.0, 1.0, n) for n in sizes]
+        ref = bootstrap(groups, pooled_iqm, n_resamples=2000, method="percentile",
+                        rng=np.random.default_rng(7), vectorized=True, paired=False)  # fmt: skip
+        ci = ref.confidence_interval
+        assert bootstrap_ci(groups, n_boot=2000, seed=7) == (
+            pytest.approx(ci.low, abs=1e-15),
+            pytest.approx(ci.high, abs=1e-15),
+        )
+    with pytest.raises(ValueError, match="two or more observations"):
+        bootstrap([[0.3], [0.2, 0.4]], pooled_iqm, method="percentile", vectorized=True)
+    lo, hi = bootstrap_ci([[0.3], [0.2, 0.4]])
+    assert 0.2 <= lo <= hi <= 0.4
 
 
 @pytest.mark.parametrize(
