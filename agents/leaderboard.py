@@ -45,6 +45,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from creep_env.extras import MissingExtra, needs_extra, require
+from creep_env.markdown import markdown_table
 
 __all__ = ["bootstrap_ci", "collect_runs", "iqm", "main", "task_of"]
 
@@ -196,40 +197,40 @@ def _f(x: float | None, spec: str) -> str:
     return "-" if x is None else format(x, spec)
 
 
+_CELL_HEADER = (
+    "id", "algorithm", "seeds", "score IQM [95% CI]", "mean", "worst", "success",
+    "env steps (budget)", "steps to 99% (median)", "wall to 99% (median, s)", "wall per run (s)",
+)  # fmt: skip
+_OVERALL_HEADER = ("algorithm", "ids", "runs", "score IQM [95% CI]", "success")
+
+
+def _cell_row(c: dict[str, Any]) -> list[str]:
+    return [
+        f"`{c['env_id']}`", c["algo"], str(c["n_seeds"]),
+        f"{c['iqm']:.3f} [{c['ci95'][0]:.3f}, {c['ci95'][1]:.3f}]", f"{c['mean']:.3f}",
+        f"{c['min']:.3f}", f"{c['n_success']}/{c['n_seeds']}", f"{c['env_steps']:,}",
+        f"{_f(c['steps_to_99_median'], ',.0f')} ({c['n_reached_99']}/{c['n_seeds']})",
+        _f(c["wall_to_99_median"], ".1f"), f"{c['wall_time_median']:.1f}",
+    ]  # fmt: skip
+
+
+def _overall_row(o: dict[str, Any]) -> list[str]:
+    ids = ", ".join(i.removeprefix("creep_env/") for i in o["ids"])
+    ci = f"{o['iqm']:.3f} [{o['ci95'][0]:.3f}, {o['ci95'][1]:.3f}]"
+    return [o["algo"], ids, str(o["n_runs"]), ci, f"{o['success_rate']:.0%}"]
+
+
 def markdown(summary: dict[str, Any], budgets: dict[str, int]) -> str:
     """The tables of ``leaderboard.md``."""
-    lines = [
-        "| id | algorithm | seeds | score IQM [95% CI] | mean | worst | success | "
-        "env steps (budget) | steps to 99% (median) | wall to 99% (median, s) | wall per run (s) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-    ]
     cells = sorted(
         summary["cells"],
         key=lambda c: (c["env_id"], ALGO_ORDER.index(c["algo"]) if c["algo"] in ALGO_ORDER else 99),
     )
-    for c in cells:
-        lines.append(
-            f"| `{c['env_id']}` | {c['algo']} | {c['n_seeds']} | {c['iqm']:.3f} "
-            f"[{c['ci95'][0]:.3f}, {c['ci95'][1]:.3f}] | {c['mean']:.3f} | {c['min']:.3f} | "
-            f"{c['n_success']}/{c['n_seeds']} | {c['env_steps']:,} | "
-            f"{_f(c['steps_to_99_median'], ',.0f')} ({c['n_reached_99']}/{c['n_seeds']}) | "
-            f"{_f(c['wall_to_99_median'], '.1f')} | {c['wall_time_median']:.1f} |"
-        )
-    lines += [
-        "",
+    lines = [
+        markdown_table(_CELL_HEADER, [_cell_row(c) for c in cells]),
         "Over ids (IQM of every run's score, stratified bootstrap over seeds within ids):",
         "",
-        "| algorithm | ids | runs | score IQM [95% CI] | success |",
-        "| --- | --- | --- | --- | --- |",
-    ]
-    for o in summary["overall"]:
-        ids = ", ".join(i.removeprefix("creep_env/") for i in o["ids"])
-        lines.append(
-            f"| {o['algo']} | {ids} | {o['n_runs']} | {o['iqm']:.3f} "
-            f"[{o['ci95'][0]:.3f}, {o['ci95'][1]:.3f}] | {o['success_rate']:.0%} |"
-        )
-    lines += [
-        "",
+        markdown_table(_OVERALL_HEADER, [_overall_row(o) for o in summary["overall"]]),
         "Score 0 is the mean return of the uniform random policy, 1 the optimum "
         "(`creep_env.score`); `random` is random *search* (the best of the budget's uniform "
         "samples), `cma` CMA-ES. Success: the run's own criterion (one of the oracle's best "

@@ -47,6 +47,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from creep_env import markdown
+
 __all__ = ["ScoreRef", "score", "score_refs"]
 
 SCORES_JSON = Path(__file__).with_name("scores.json")
@@ -336,10 +338,8 @@ def _dump(refs: dict[str, ScoreRef]) -> str:
 
 def markdown_table(refs: dict[str, ScoreRef]) -> str:
     """The table of ``docs/benchmark.md`` (between its markers)."""
-    lines = [
-        "| id | beta | optimum (score 1) | random mean (score 0) | std. error | samples |",
-        "| --- | --- | --- | --- | --- | --- |",
-    ]
+    header = ["id", "beta", "optimum (score 1)", "random mean (score 0)", "std. error", "samples"]
+    rows = []
     for r in refs.values():
         if r.contextual:
             beta = f"U[{r.betas[0]}, {r.betas[-1]}]"
@@ -349,8 +349,8 @@ def markdown_table(refs: dict[str, ScoreRef]) -> str:
         else:
             beta, opt = f"{r.betas[0]}", f"{r.optimum[0]:.4f} ({r.optimum_form})"
             rnd, err = f"{r.random[0]:.4f}", f"{r.random_stderr[0]:.1e}"
-        lines.append(f"| `{r.env_id}` | {beta} | {opt} | {rnd} | {err} | {r.n_samples:,} |")
-    return "\n".join(lines) + "\n"
+        rows.append([f"`{r.env_id}`", beta, opt, rnd, err, f"{r.n_samples:,}"])
+    return markdown.markdown_table(header, rows)
 
 
 def write_table(refs: dict[str, ScoreRef], doc: Path = DOC_TABLE) -> None:
