@@ -60,6 +60,8 @@ CLI_CASES = [
         "stable_baselines3",
     ),
     (["yaml"], ["sweep", "s.yaml"], "train", "yaml"),
+    (["ray"], ["sweep", "s.yaml", "--backend", "ray"], "ray", "ray"),
+    (["matplotlib"], ["compare", "runs", "--out", "cmp"], "train", "matplotlib"),
     (
         ["cma"],
         ["baseline", "cma", "--config", "configs/cma.yaml", "--out", "cma_run"],
@@ -81,12 +83,15 @@ def test_cli_names_the_missing_extra_in_one_line(
 ) -> None:
     (tmp_path / "g.json").write_text(CRAWL, encoding="utf-8")
     (tmp_path / "configs").symlink_to(ROOT / "configs")
+    (tmp_path / "s.yaml").write_text(
+        "out: sweep_out\nseeds: 1\ngroups:\n  - config: configs/oracle.yaml\n", encoding="utf-8"
+    )
     res = _cli(missing, argv, tmp_path)
     assert res.returncode == 2, res.stderr
     assert _hint(extra, module) in res.stderr
     assert res.stderr.count("\n") == 1 and "Traceback" not in res.stderr
     assert "internal error" not in res.stderr
-    assert not (tmp_path / "cma_run").exists() and not (tmp_path / "tb_run").exists()
+    assert not {"cma_run", "tb_run", "sweep_out", "cmp"} & {p.name for p in tmp_path.iterdir()}
 
 
 LIBRARY_CASES = [

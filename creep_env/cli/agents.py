@@ -24,7 +24,7 @@ class AgentsCommandError(ValueError):
 def _need_train_extra() -> None:
     from creep_env.extras import require
 
-    require("train", "this command", "stable_baselines3", "torch", "yaml", "tqdm")
+    require("train", "this command", "stable_baselines3", "torch", "yaml", "tqdm", "matplotlib")
 
 
 def _argv(args: argparse.Namespace) -> list[str]:

@@ -18,6 +18,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from creep_env.extras import require
 
     require("train", "creep sweep", "yaml")
+    if args.backend == "ray" and not args.dry_run:
+        require("ray", "--backend ray", "ray")
     from agents.sweep import expand, load_sweep, make_executor, run_sweep
 
     if args.dry_run:
