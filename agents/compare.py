@@ -179,7 +179,8 @@ class GroupSummary:
 
 def load_run(run_dir: Path) -> RunRecord:
     """Read config.yaml, evaluation.json and progress.csv of one finished run."""
-    import yaml
+    with needs_extra("train", "reading run folders"):
+        import yaml
 
     try:
         config = yaml.safe_load((run_dir / "config.yaml").read_text(encoding="utf-8"))

@@ -384,7 +384,8 @@ def load_source(run_dir: Path, cfg: ExperimentConfig) -> GaitSource:
     import json
 
     if cfg.algo in RL_ALGOS:
-        import stable_baselines3 as sb3
+        with needs_extra("train", "evaluating a trained model"):
+            import stable_baselines3 as sb3
 
         path = run_dir / "model.zip"
         if not path.exists():

@@ -42,6 +42,8 @@ from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
+from creep_env.extras import needs_extra
+
 __all__ = [
     "CURVE_FIELDS",
     "EVALUATION",
@@ -258,7 +260,8 @@ def write_header(
     run_dir: Path, config: Mapping[str, Any], argv: Sequence[str] | None, *, resumed: bool
 ) -> None:
     """Write config.yaml, command.txt (appended on resume) and meta.json."""
-    import yaml
+    with needs_extra("train", "writing run folders"):
+        import yaml
 
     run_dir.mkdir(parents=True, exist_ok=True)
     if not resumed:

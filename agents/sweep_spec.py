@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from agents.config import RL_ALGOS, ConfigError, load_config
+from creep_env.extras import needs_extra
 
 __all__ = ["RunResult", "RunSpec", "SweepError"]
 
@@ -51,7 +52,8 @@ class RunSpec:
 
 
 def _yaml_scalar(v: Any) -> str:
-    import yaml
+    with needs_extra("train", "sweeps"):
+        import yaml
 
     text: str = yaml.safe_dump(v, default_flow_style=True).strip()
     return text.removesuffix("\n...").strip()

@@ -29,6 +29,7 @@ import numpy as np
 
 from agents.config import ExperimentConfig, config_to_dict
 from agents.runs import EVALUATION, atomic_write_json, atomic_write_text
+from creep_env.extras import needs_extra
 
 __all__ = [
     "EVAL_SEEDS",
@@ -189,7 +190,8 @@ def final_evaluation(
 def evaluate_run(run_dir: Path, cfg: ExperimentConfig, out: Path) -> dict[str, Any]:
     """``creep evaluate`` of a walking run: its model's evaluation (``evaluate_policy``),
     written to ``out/evaluate.json`` and ``out/evaluate.md``; returns it."""
-    import stable_baselines3 as sb3
+    with needs_extra("train", "evaluating a trained model"):
+        import stable_baselines3 as sb3
 
     path = run_dir / "model.zip"
     if not path.exists():
