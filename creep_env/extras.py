@@ -11,12 +11,13 @@ so a user without the extra gets ``MissingExtra`` ("... needs the [physics] extr
 is missing): pip install 'creep_env[physics]'"), which the ``creep`` CLI prints as one
 line with exit status 2. ``MissingExtra`` is both an ``ImportError`` and Gymnasium's
 ``DependencyNotInstalled``, as Gymnasium's own MuJoCo envs raise. ``require`` checks
-modules ahead of work (the CLI's commands, before they create anything).
+that modules are installed ahead of the work (the CLI's commands, before they create
+anything).
 """
 
 from __future__ import annotations
 
-import importlib
+import importlib.util
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -74,8 +75,11 @@ def needs_extra(extra: str, what: str) -> Iterator[None]:
 
 
 def require(extra: str, what: str, *modules: str) -> None:
-    """Import ``modules`` (default: every module of ``extra``) now; ``MissingExtra`` for
-    the first one that is not installed."""
-    with needs_extra(extra, what):
-        for name in modules or sorted(EXTRA_MODULES[extra]):
-            importlib.import_module(name)
+    """``MissingExtra`` for the first of the top-level ``modules`` (default: every module
+    of ``extra``) that is not installed. Found, not imported: a check ahead of the work
+    costs no torch import."""
+    if extra not in EXTRA_MODULES:
+        raise ValueError(f"unknown extra {extra!r}; known: {', '.join(EXTRA_MODULES)}")
+    for name in modules or sorted(EXTRA_MODULES[extra]):
+        if importlib.util.find_spec(name) is None:
+            raise MissingExtra(what, _extra_of(name, extra) or extra, name)
