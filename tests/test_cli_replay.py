@@ -113,6 +113,17 @@ def test_replay_says_which_workspaces_it_widened(
     assert rep["widened"] == {} and rep["return"] == pytest.approx(-0.2, abs=1e-9)
 
 
+def test_replay_takes_the_gait_s_half_width(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _write(tmp_path, eq78_gait(0.9, delta=0.4).to_json())
+    assert main(["replay", path]) == 0
+    out = capsys.readouterr().out
+    assert "half width 0.25 -> 0.4" in out and "widened" not in out
+    assert main(["replay", path, "--geometry", "default"]) == 2
+    assert "delta must be the geometry's lateral offsets" in capsys.readouterr().err
+
+
 def test_replay_refuses_an_interfering_gait_in_overlapping_workspaces(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

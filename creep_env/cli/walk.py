@@ -70,6 +70,9 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     if widened:
         print("workspaces widened to fit the gait (--geometry default to refuse instead):")
         print("\n".join(_widening_lines(geo, widened)))
+    default_hw = LegGeometry.default(gait.n_legs).half_width if args.geometry is None else None
+    if default_hw is not None and geo.half_width != default_hw:
+        print(f"half width {default_hw:g} -> {geo.half_width:.6g} (the gait's |delta|)")
     m = rep["margin_longitudinal"]
     print(
         f"sequence             {res.sequence or '-'}   periodic={'yes' if res.periodic else 'no'}"
