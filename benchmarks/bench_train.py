@@ -1,7 +1,7 @@
 """Speed and success of the best PPO configuration on this machine (issue 4 goals).
 
 Run ``python benchmarks/bench_train.py`` (``--quick``: two seeds at beta 0.80 only;
-``--config configs/ppo_ordered_sb3_defaults.yaml`` for the SB3-default control).
+``--config results/experiment/configs/ppo_ordered_sb3_defaults.yaml`` for the SB3-default control).
 Each run is a full ``creep train`` of ``configs/ppo_ordered.yaml`` in a temporary
 folder, one after the other, with one torch thread. It prints, per run, the learned
 sequence, the worst margin / (beta - 3/4), the env steps and wall time at which the

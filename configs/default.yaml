@@ -2,6 +2,8 @@
 # factor in [0.76, 0.98], ordered encoding, the settings of configs/ppo_contextual.yaml.
 # It is evaluated on a 12-point grid and compared with the analytic optimum beta - 3/4
 # (the oracle run). About 2 minutes on 2 cores.
+# Achieves: what ppo_contextual.yaml does (beta - 3/4 at all 12 grid points in 5 of 5
+# seeds). Results: results/contextual/ and results/README.md.
 #   creep demo                       (= creep demo --config configs/default.yaml --seed 0)
 name: default
 algo: ppo

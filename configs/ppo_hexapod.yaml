@@ -1,14 +1,18 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
-# ordered encoding, best of three starts within the issue's budget of 1M env steps
-# (results/insects/README.md, "Eighth round"): ppo_hexapod_budget.yaml (the seventh
-# round) with three starts instead of two. Each start is ppo_hexapod_512.yaml (the fifth
-# round), seed from SeedSequence(seed); all three stop at 98,304 steps, and the one
-# whose deterministic gait has the highest margin there (the env's reward) is trained
-# on the schedules of a 983,040-step run until the budget is spent, at 786,432 steps
-# of its own. Chosen over four starts after a pilot at beta 0.95 (seeds 0-9), where
-# both got 10 of 10. None of it is computed from the answer.
+# ordered encoding, best of three starts within the issue's budget of 1M env steps: the
+# working hexapod configuration (results/insects/README.md, "Eighth round"). It is
+# results/insects/configs/ppo_hexapod_budget.yaml (the seventh round) with three starts
+# instead of two. Each start is ppo_hexapod_512.yaml (the fifth round, same folder), seed
+# from SeedSequence(seed); all three stop at 98,304 steps, and the one whose
+# deterministic gait has the highest margin there (the env's reward) is trained on the
+# schedules of a 983,040-step run until the budget is spent, at 786,432 steps of its
+# own. Chosen over four starts after a pilot at beta 0.95 (seeds 0-9), where both got
+# 10 of 10. None of it is computed from the answer.
+# Achieves: the wave gait 164253 at >= 0.99 of its optimum in 10 of 10 seeds at each of
+# beta 0.85, 0.9, 0.95 (10, 10, 9 of the unused seeds 10-19). Results:
+# results/insects/hexapod_eighth/ (its runs are labelled ppo_hexapod_three there).
 #   creep train --config configs/ppo_hexapod.yaml --seed 0 --set env.beta=0.85
-name: ppo_hexapod_three
+name: ppo_hexapod
 algo: ppo
 seed: 0
 total_steps: 983_040         # in all: 3 x 98,304 + (786,432 - 98,304) (the issue's budget: 1M)

@@ -9,7 +9,9 @@
 #   from -2 (std 0.14) to -8 (std 3e-4) over the run. The mean of a Gaussian policy
 #   follows the *expected* reward, whose maximiser sits about 1.25 std from a kinked
 #   optimum on its gentler side; a learned std shrinks too slowly to close that gap.
-# The first experiment's settings are configs/ppo_raw_baseline.yaml.
+# The first experiment's settings are results/experiment/configs/ppo_raw_baseline.yaml.
+# Achieves: the crawl at >= 99% of the optimum in 40 of 40 runs (10 seeds at each of beta
+# 0.80-0.95, 0.9958 or better, within 299,008 env steps). Results: results/raw/.
 #   creep train --config configs/ppo_raw.yaml --seed 0 --set env.beta=0.85
 name: ppo_raw
 algo: ppo

@@ -9,7 +9,9 @@
 # - the step size follows the exploration std (ppo.lr_schedule: std) ...
 # - ... and the value net has its own, larger step size (ppo.vf_learning_rate);
 # - four times the fixed-beta budget.
-# The first configuration (0 of 5) is configs/ppo_raw_contextual_first.yaml.
+# The first configuration (0 of 5) is results/raw/configs/ppo_raw_contextual_first.yaml.
+# Achieves: within 2% of the optimum at all 12 grid points in 5 of 5 seeds (worst 0.9835,
+# at beta 0.76). Results: results/raw/contextual/.
 #   creep train --config configs/ppo_raw_contextual.yaml --seed 0
 name: ppo_raw_contextual
 algo: ppo

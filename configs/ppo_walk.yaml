@@ -1,13 +1,16 @@
 # PPO on creep_env/CreepingGaitWalk-v0 (walking step by step, docs/walk.md): the agent
 # lifts and places each foot as the machine walks; evaluation by agents.walk.
-#   creep train --config configs/ppo_walk.yaml --seed 0 --set env.beta=0.95
 # The working configuration (results/walk/README.md, "PPO, working configuration"):
-# configs/ppo_walk_tuned.yaml (a discount per unit of time; the std learned for the first
-# half of the run, then annealed with the step size following it) with two generic
-# changes: the std starts at exp(-1) instead of exp(-0.5), and GAE's lambda is 1 instead
-# of 0.95 (Monte Carlo advantages, still discounted per unit of time), so the first steps
-# of an episode, which set the legs' relative phases for good once the means leave the
-# action box, get the whole credit for the scored window's margin.
+# results/walk/configs/ppo_walk_tuned.yaml (a discount per unit of time; the std learned
+# for the first half of the run, then annealed with the step size following it) with two
+# generic changes: the std starts at exp(-1) instead of exp(-0.5), and GAE's lambda is 1
+# instead of 0.95 (Monte Carlo advantages, still discounted per unit of time), so the
+# first steps of an episode, which set the legs' relative phases for good once the means
+# leave the action box, get the whole credit for the scored window's margin.
+# Achieves: the periodic crawl 1423 at >= 0.95 of the optimum from the centre start in
+# 8 of 10 seeds at beta 0.85 and 10 of 10 at 0.95. Results: results/walk/final/ and
+# results/walk/README.md.
+#   creep train --config configs/ppo_walk.yaml --seed 0 --set env.beta=0.95
 name: ppo_walk
 algo: ppo
 seed: 0

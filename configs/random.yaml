@@ -1,4 +1,7 @@
-# Baseline: random on the environment of ppo_ordered, same budget (env steps = evaluated gaits).
+# Baseline: uniform random search on the actions of ppo_ordered.yaml's environment, same
+# budget (env steps = evaluated gaits): the floor every learner must beat.
+# Achieves: never past 0.891 of the optimum in 81,920 evaluations. Results:
+# results/fixed_beta/ and results/README.md.
 #   creep baseline random --config configs/random.yaml --seed 0 --set env.beta=0.85
 name: random
 algo: random

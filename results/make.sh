@@ -5,16 +5,7 @@
 # hexapod study of results/hexapod/README.md and the insect gaits of results/insects/README.md.
 set -e
 C=.venv/bin/creep
-E=runs/experiment
-$C sweep configs/sweep_experiment.yaml --max-parallel 2
-$C compare $E --out results/experiment
-$C compare $E/ppo_ordered/beta=0.8 $E/ppo_ordered/beta=0.85 $E/ppo_ordered/beta=0.9 \
-  $E/ppo_ordered/beta=0.95 $E/ppo_raw_baseline $E/random $E/cma $E/oracle/beta=0.8 \
-  $E/oracle/beta=0.85 $E/oracle/beta=0.9 $E/oracle/beta=0.95 --out results/fixed_beta
-$C compare $E/ppo_contextual $E/oracle/default --out results/contextual
-$C compare $E/ppo_ordered $E/ppo_ordered_sb3_defaults --out results/ablations
-$C evaluate $E/ppo_ordered/beta=0.85/seed_0 --out results/gait_fixed_beta
-$C evaluate $E/ppo_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/gait_contextual
+sh results/experiment/make.sh
 sh results/hexapod/make.sh
 sh results/insects/make.sh
 # MuJoCo physics (issue 14; docs/physics.md): optimal gaits walked, Theorem 1 probes,

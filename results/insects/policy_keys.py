@@ -1,7 +1,7 @@
 """Where the learned policies' sort keys sit: the Gaussian's mean before clipping.
 
 Run from the repository root with the run folders to read, e.g.
-``.venv/bin/python results/insects/policy_keys.py runs/insects/ppo_hexapod/*/seed_*``
+``.venv/bin/python results/insects/policy_keys.py runs/insects/ppo_hexapod_baseline/*/seed_*``
 (``results/insects/make.sh`` writes ``policy_keys.md``). For each finished PPO run of
 the ordered encoding it prints the policy's mean action for the sort keys of legs
 2..n at the first evaluation beta (``[-1, 1]`` is the box; SB3's deterministic action

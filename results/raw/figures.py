@@ -4,9 +4,10 @@ Run from the repository root after ``creep compare`` has written
 ``results/raw/runs.csv``: ``.venv/bin/python results/raw/figures.py`` (results/make.sh).
 It reads the committed run tables only: ``results/fixed_beta/runs.csv`` (the first
 experiment: PPO with the ordered encoding, and the raw-encoding baseline, named
-``ppo_raw`` there, now ``configs/ppo_raw_baseline.yaml``) and ``results/raw/runs.csv``
-(``configs/ppo_raw.yaml`` and its ablation). Each point is one run's final deterministic
-gait: margin = ratio_min * (beta - 3/4), drawn at -0.15 when below (floored runs).
+``ppo_raw`` there, now ``results/experiment/configs/ppo_raw_baseline.yaml``) and
+``results/raw/runs.csv`` (``configs/ppo_raw.yaml`` and its ablation). Each point is one
+run's final deterministic gait: margin = ratio_min * (beta - 3/4), drawn at -0.15 when
+below (floored runs).
 """
 
 from __future__ import annotations

@@ -3,6 +3,7 @@
 # root. The PPO runs go to runs/walk/ (gitignored), one at a time.
 set -e
 P=.venv/bin/python
+Q=results/walk/configs  # this study's configs
 mkdir -p runs/walk
 $P results/walk/optimum.py > results/walk/optimum.json
 $P results/walk/baselines.py > results/walk/baselines.json
@@ -15,14 +16,14 @@ for spec in "0.95 0" "0.85 0" "0.95 1" "0.85 1" "0.85 2" "0.95 2" "0.85 3" "0.95
   # one run at a time; its CPU seconds (user time) go to runs/walk/$tag.time
   [ -f runs/walk/$tag/evaluation.json ] || \
     /usr/bin/time -f %U -o runs/walk/$tag.time nice -n 15 .venv/bin/creep train \
-      --config configs/ppo_walk_baseline.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
+      --config $Q/ppo_walk_baseline.yaml --seed $2 --set env.beta=$1 --out runs/walk/$tag --quiet
 done
 [ -f runs/walk/anneal_b95_s0/evaluation.json ] || \
   /usr/bin/time -f %U -o runs/walk/anneal_b95_s0.time nice -n 15 .venv/bin/creep train \
-    --config configs/ppo_walk_baseline.yaml --seed 0 --set env.beta=0.95 --set ppo.log_std_final=-6 \
+    --config $Q/ppo_walk_baseline.yaml --seed 0 --set env.beta=0.95 --set ppo.log_std_final=-6 \
     --set name=ppo_walk_anneal --out runs/walk/anneal_b95_s0 --quiet
 $P results/walk/plot.py runs/walk/b*
-# the second configuration, configs/ppo_walk_tuned.yaml: 10 seeds at each beta, the done-when
+# the second configuration, results/walk/configs/ppo_walk_tuned.yaml: 10 seeds at each beta, the done-when
 # rerun with the unused seed 10, and the ablation without the step size following the std
 mkdir -p runs/walk_tuned
 for spec in "0.85 0" "0.95 0" "0.85 1" "0.95 1" "0.85 2" "0.95 2" "0.85 3" "0.95 3" "0.85 4" \
@@ -34,7 +35,7 @@ for spec in "0.85 0" "0.95 0" "0.85 1" "0.95 1" "0.85 2" "0.95 2" "0.85 3" "0.95
   tag=${pre}b${1#0.}_s$2
   [ -f runs/walk_tuned/$tag/evaluation.json ] || \
     /usr/bin/time -f %U -o runs/walk_tuned/$tag.time nice -n 15 .venv/bin/creep train \
-      --config configs/ppo_walk_tuned.yaml --seed $2 --set env.beta=$1 $extra \
+      --config $Q/ppo_walk_tuned.yaml --seed $2 --set env.beta=$1 $extra \
       --out runs/walk_tuned/$tag --quiet
 done
 $P results/walk/plot.py --out results/walk/tuned runs/walk_tuned/b* runs/walk_tuned/nolr_*
@@ -46,14 +47,14 @@ $P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video
 # a third configuration, tried at the end of a session (README, "A lower starting std"):
-# configs/ppo_walk_tuned.yaml with the std started at exp(-1) instead of exp(-0.5)
+# results/walk/configs/ppo_walk_tuned.yaml with the std started at exp(-1) instead of exp(-0.5)
 mkdir -p runs/walk_lowstd
 for b in 0.85 0.95; do
   for s in 0 1 2 3 4 5 6 7 8 9 11; do
     tag=b${b#0.}_s$s
     [ -f runs/walk_lowstd/$tag/evaluation.json ] || \
       /usr/bin/time -f %U -o runs/walk_lowstd/$tag.time nice -n 15 .venv/bin/creep train \
-        --config configs/ppo_walk_tuned.yaml --seed $s --set env.beta=$b \
+        --config $Q/ppo_walk_tuned.yaml --seed $s --set env.beta=$b \
         --set ppo.log_std_init=-1.0 --set name=ppo_walk_lowstd \
         --out runs/walk_lowstd/$tag --quiet
   done

@@ -1,7 +1,7 @@
 # Contextual PPO on the hexapod (default body, ordered encoding): one policy for every
 # duty factor in [5/6 + 0.01, 0.98] (observation: beta), evaluated on a 12-point grid;
 # the tuned settings of ppo_contextual.yaml with the budget of ppo_hexapod_baseline.yaml.
-#   creep train --config configs/ppo_hexapod_contextual.yaml --seed 0
+#   creep train --config results/insects/configs/ppo_hexapod_contextual.yaml --seed 0
 name: ppo_hexapod_contextual
 algo: ppo
 seed: 0

@@ -1,6 +1,6 @@
 # PPO on creep_env/CreepingGaitWalk-v0 (walking step by step, docs/walk.md): the agent
 # lifts and places each foot as the machine walks; evaluation by agents.walk.
-#   creep train --config configs/ppo_walk_baseline.yaml --seed 0 --set env.beta=0.95
+#   creep train --config results/walk/configs/ppo_walk_baseline.yaml --seed 0 --set env.beta=0.95
 # The first experiment (results/walk/README.md, "The baseline runs"): a discount per
 # decision and a learned exploration std; 0 of 8 seeds reach 0.95 of the optimum. The
 # working configuration is configs/ppo_walk.yaml.

@@ -3,10 +3,11 @@
 # [0.76, 0.98] (observation: beta), evaluated on a 12-point grid; the settings of
 # configs/ppo_raw.yaml (continued margin, wrapped phases, annealed exploration) over
 # twice its budget. configs/ppo_raw_contextual.yaml is the configuration that works.
-# It keeps the name ppo_raw_contextual so that configs/sweep_raw.yaml reproduces the
-# committed run folders (runs/raw/ppo_raw_contextual/...) and table rows unchanged.
-#   creep train --config configs/ppo_raw_contextual_first.yaml --seed 0 --out runs/first/seed_0
-name: ppo_raw_contextual
+# Its runs are runs/raw/ppo_raw_contextual_first/...; the committed tables (results/raw/
+# compare.md) call them ppo_raw_contextual (this file's name until the configs/
+# reorganisation).
+#   creep train --config results/raw/configs/ppo_raw_contextual_first.yaml --seed 0 --out runs/first/seed_0
+name: ppo_raw_contextual_first
 algo: ppo
 seed: 0
 total_steps: 599_040         # 2340 rollouts of 256 envs x 1 step

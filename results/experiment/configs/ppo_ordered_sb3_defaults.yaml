@@ -2,7 +2,7 @@
 # (learning rate 3e-4 constant, log_std_init 0, gamma 0.99, gae_lambda 0.95) on the same
 # budget and batch shape as ppo_ordered: the control that shows what the tuned
 # values change.
-#   creep train --config configs/ppo_ordered_sb3_defaults.yaml --set env.beta=0.95
+#   creep train --config results/experiment/configs/ppo_ordered_sb3_defaults.yaml --set env.beta=0.95
 name: ppo_ordered_sb3_defaults
 algo: ppo
 seed: 0

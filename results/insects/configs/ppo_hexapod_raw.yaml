@@ -1,7 +1,7 @@
 # Fixed-beta PPO on the hexapod, raw encoding (the gait formula: phases and placements),
 # the settings and budget of ppo_hexapod_baseline.yaml (on the quadruped this encoding fails:
 # results/README.md). results/insects/README.md says what PPO finds.
-#   creep train --config configs/ppo_hexapod_raw.yaml --seed 0 --set env.beta=0.85
+#   creep train --config results/insects/configs/ppo_hexapod_raw.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_raw
 algo: ppo
 seed: 0

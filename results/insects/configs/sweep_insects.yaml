@@ -1,5 +1,5 @@
 # The insect-gait experiment of results/insects/README.md (issue 15), resumable.
-#   creep sweep configs/sweep_insects.yaml --max-parallel 1
+#   creep sweep results/insects/configs/sweep_insects.yaml --max-parallel 1
 #   creep compare runs/insects/... --out results/insects/...   (results/make.sh)
 # Runs go to runs/insects/NAME/GRID_LABEL/seed_K (gitignored). Seeds are listed per
 # group: the counts that fitted the session's compute (results/insects/README.md).
@@ -13,7 +13,7 @@ groups:
   - config: configs/oracle.yaml
     set: {name: oracle_hexapod, env.n_legs: 6, env.beta: null, env.beta_range: [0.8433333333333334, 0.98]}
   # fixed-beta PPO, ordered encoding (the tuned quadruped settings, 983,040 env steps)
-  - config: configs/ppo_hexapod_baseline.yaml
+  - config: results/insects/configs/ppo_hexapod_baseline.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
     seeds: [0, 1, 2]
   # search baselines, same environment and budget
@@ -30,15 +30,15 @@ groups:
     set: {name: random_hexapod, env.n_legs: 6, total_steps: 983_040, log.eval_every: 16384, eval.figure: false}
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # one contextual policy over [5/6 + 0.01, 0.98]
-  - config: configs/ppo_hexapod_contextual.yaml
+  - config: results/insects/configs/ppo_hexapod_contextual.yaml
     seeds: [0]
   # octopod (8 legs, LegGeometry.default(8)): the oracle and PPO at beta = 0.9
   - config: configs/oracle.yaml
     set: {name: oracle_octopod, env.n_legs: 8}
-  - config: configs/ppo_hexapod_baseline.yaml
+  - config: results/insects/configs/ppo_hexapod_baseline.yaml
     set: {name: ppo_octopod, env.n_legs: 8}
     seeds: [0, 1]
   # raw encoding
-  - config: configs/ppo_hexapod_raw.yaml
+  - config: results/insects/configs/ppo_hexapod_raw.yaml
     grid: {env.beta: [0.90]}
     seeds: [0]

@@ -1,10 +1,11 @@
 # The first round's fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips
 # 2, 0, -2, reach 1), ordered encoding: the quadruped's tuned settings of ppo_ordered.yaml
 # unchanged, with the budget of issue 15 (at most 1M env steps). It does not find the
-# wave gait 164253 (results/insects/README.md); configs/ppo_hexapod.yaml does. The name
-# stays ppo_hexapod, so the first round's run folders and tables stay as committed.
-#   creep train --config configs/ppo_hexapod_baseline.yaml --seed 0 --set env.beta=0.85
-name: ppo_hexapod
+# wave gait 164253 (results/insects/README.md); configs/ppo_hexapod.yaml does. Its runs
+# are runs/insects/ppo_hexapod_baseline/...; the first round's committed tables call them
+# ppo_hexapod (this file's name until the configs/ reorganisation).
+#   creep train --config results/insects/configs/ppo_hexapod_baseline.yaml --seed 0 --set env.beta=0.85
+name: ppo_hexapod_baseline
 algo: ppo
 seed: 0
 total_steps: 983_040         # 3840 rollouts of 64 envs x 4 steps

@@ -3,7 +3,7 @@
 # saturation (env key_actions: free) and the Gaussian's mean tanh-bounded to the box
 # (ppo.bounded_mean), so no coordinate's mean can sit past a face of the box, where the
 # clipped samples carry no signal. Everything else is ppo_hexapod_baseline.yaml's.
-#   creep train --config configs/ppo_hexapod_bounded.yaml --seed 0 --set env.beta=0.85
+#   creep train --config results/insects/configs/ppo_hexapod_bounded.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_bounded
 algo: ppo
 seed: 0

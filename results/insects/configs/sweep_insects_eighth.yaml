@@ -4,16 +4,20 @@
 # factors, the done-when check (seed 61 at beta = 0.92, which no other committed run
 # used), and one seed each as a contextual policy, on the octopod and on the tight
 # body. Resumable; finished runs are skipped.
-#   creep sweep configs/sweep_insects_eighth.yaml --max-parallel 2
+#   creep sweep results/insects/configs/sweep_insects_eighth.yaml --max-parallel 2
 out: runs/insects_eighth
 seeds: [0]
 groups:
+  # the runs keep the label ppo_hexapod_three (configs/ppo_hexapod.yaml's name when the
+  # round was run), so the committed tables and run folders stay as they are
   - config: configs/ppo_hexapod.yaml
     grid: {env.beta: [0.85, 0.90, 0.95]}
+    set: {name: ppo_hexapod_three}
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19]
   # done when: a seed and a duty factor no committed run used
   - config: configs/ppo_hexapod.yaml
     grid: {env.beta: [0.92]}
+    set: {name: ppo_hexapod_three}
     seeds: [61]
   - config: configs/oracle.yaml
     grid: {env.beta: [0.85, 0.90, 0.92, 0.95]}

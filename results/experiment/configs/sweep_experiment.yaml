@@ -1,5 +1,5 @@
 # The committed experiment (results/README.md): every run of it, resumable.
-#   creep sweep configs/sweep_experiment.yaml --max-parallel 2
+#   creep sweep results/experiment/configs/sweep_experiment.yaml --max-parallel 2
 #   creep compare runs/experiment --out results/experiment
 # Runs go to runs/experiment/NAME/GRID_LABEL/seed_K (gitignored); a run counts as
 # finished when its evaluation.json exists, so rerunning the command after a crash
@@ -27,11 +27,11 @@ groups:
   - config: configs/cma.yaml
     grid: {env.beta: [0.80, 0.85, 0.90, 0.95], env.encoding: [ordered, raw]}
     set: {eval.figure: false}
-  - config: configs/ppo_raw_baseline.yaml
+  - config: results/experiment/configs/ppo_raw_baseline.yaml
     grid: {env.beta: [0.80, 0.85, 0.90, 0.95]}
   # controls: stable-baselines3's default PPO settings; the best settings with log_std 0,
   # and without target_kl
-  - config: configs/ppo_ordered_sb3_defaults.yaml
+  - config: results/experiment/configs/ppo_ordered_sb3_defaults.yaml
     grid: {env.beta: [0.80, 0.85, 0.90, 0.95]}
   - config: configs/ppo_ordered.yaml
     grid: {env.beta: [0.80, 0.95], ppo.log_std_init: [0.0]}

@@ -1,15 +1,14 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
-# ordered encoding, best of two starts within the issue's budget of 1M env steps, on the
-# whole budget's schedules (results/insects/README.md, "Seventh round"). Each start is
-# ppo_hexapod_512.yaml (the fifth round), seed from SeedSequence(seed); both stop at 98,304
-# steps (the end of the learned-std phase), and the one whose deterministic gait has
-# the higher margin there (the env's reward) is trained on until the budget is spent,
-# at 884,736 steps of its own: its schedules are those of a 983,040-step run
-# (restarts.schedule: budget), so it stops before its anneal ends. The sixth round's
-# ppo_hexapod_restarts.yaml compresses them into 884,736 steps instead. None of it is
-# computed from the answer.
-#   creep train --config configs/ppo_hexapod_budget.yaml --seed 0 --set env.beta=0.85
-name: ppo_hexapod_budget
+# ordered encoding, best of two starts within the issue's budget of 1M env steps
+# (results/insects/README.md, "Sixth round"). Each start is ppo_hexapod_512.yaml (the
+# fifth round: free sort keys, a tanh-bounded mean, the std learned for the first 10%
+# of the steps and then annealed, 512-env one-step rollouts) on a run of 884,736 steps;
+# both stop at 98,304 steps (just past their learned-std phase, 10% of 884,736), and
+# the one whose deterministic gait has the higher margin there (the env's reward) is
+# trained on to the end. The fifth round's failures chose the runner-up's footfall
+# order in those first steps and never left it. None of it is computed from the answer.
+#   creep train --config results/insects/configs/ppo_hexapod_restarts.yaml --seed 0 --set env.beta=0.85
+name: ppo_hexapod_restarts
 algo: ppo
 seed: 0
 total_steps: 983_040         # in all: 2 x 98,304 + (884,736 - 98,304) (the issue's budget: 1M)
@@ -41,4 +40,3 @@ log:
 restarts:
   candidates: 2              # two starts (seeds from SeedSequence(seed)) ...
   select_at: 98_304          # ... trained for 192 rollouts each, then the better one goes on
-  schedule: budget           # on the schedules of all 983,040 steps, cut at 884,736

@@ -1,7 +1,7 @@
 # The raw-encoding baseline of the first experiment (fails in 40 of 40 runs, results/README.md):
 # fixed-beta PPO, raw encoding (the gait formula: phases and placements), same settings
 # as ppo_ordered. The optimum is a knife edge here (results/README.md).
-#   creep train --config configs/ppo_raw_baseline.yaml --seed 0 --set env.beta=0.85
+#   creep train --config results/experiment/configs/ppo_raw_baseline.yaml --seed 0 --set env.beta=0.85
 name: ppo_raw_baseline
 algo: ppo
 seed: 0

@@ -8,7 +8,7 @@
 # rollouts of 512 envs instead of 256: half as many updates, each on twice the draws.
 # None of it is computed from the answer. The first round's settings are
 # ppo_hexapod_baseline.yaml.
-#   creep train --config configs/ppo_hexapod_512.yaml --seed 0 --set env.beta=0.85
+#   creep train --config results/insects/configs/ppo_hexapod_512.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_512
 algo: ppo
 seed: 0

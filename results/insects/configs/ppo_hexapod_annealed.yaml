@@ -7,7 +7,7 @@
 # ppo.log_std_final; the step size follows the std: lr_schedule std), and one-step
 # rollouts of 256 envs in one minibatch (as ppo_raw.yaml). ppo_hexapod_512.yaml is the same
 # with rollouts of 512 envs. None of it is computed from the answer.
-#   creep train --config configs/ppo_hexapod_annealed.yaml --seed 0 --set env.beta=0.85
+#   creep train --config results/insects/configs/ppo_hexapod_annealed.yaml --seed 0 --set env.beta=0.85
 name: ppo_hexapod_annealed
 algo: ppo
 seed: 0

@@ -1,10 +1,10 @@
 # The walking env's second PPO configuration (results/walk/README.md, "PPO, second
-# configuration"): configs/ppo_walk_baseline.yaml with a discount per unit of time
+# configuration"): results/walk/configs/ppo_walk_baseline.yaml with a discount per unit of time
 # instead of per decision, and an exploration std that is learned for the first half of
 # the run and then annealed, with the step size following it down. 3 of 10 seeds at
 # beta 0.85, 5 of 10 at 0.95; configs/ppo_walk.yaml starts the std lower and credits
 # decisions over a longer horizon.
-#   creep train --config configs/ppo_walk_tuned.yaml --seed 0 --set env.beta=0.95
+#   creep train --config results/walk/configs/ppo_walk_tuned.yaml --seed 0 --set env.beta=0.95
 name: ppo_walk_tuned
 algo: ppo
 seed: 0
