@@ -23,7 +23,8 @@ A sweep file (YAML)::
 
 Run folders are ``<out>/<config name>/<grid label>/seed_<k>``, for example
 ``runs/fixed_beta/ppo_ordered/beta=0.8/seed_3``. Config paths are relative to the
-current directory, or else to the sweep file's directory.
+current directory, or else to the sweep file's directory, or else name a shipped config
+(``configs/benchmark/ppo.yaml`` outside a checkout; ``creep_env.config_files``).
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ from typing import Any, Protocol
 from agents.config import RL_ALGOS, check_runnable, load_config, read_yaml
 from agents.runs import atomic_write_json, hold_lock, is_finished, read_evaluation
 from agents.sweep_spec import RunResult, RunSpec, SweepError
+from creep_env.config_files import find_config
 
 __all__ = [
     "Executor",
@@ -117,6 +119,8 @@ def load_sweep(path: str | Path) -> Sweep:
         cfg_path = Path(cfg)
         if not cfg_path.exists() and (p.parent / cfg).exists():
             cfg_path = p.parent / cfg
+        elif not cfg_path.exists():  # configs/NAME.yaml outside a checkout: the shipped file
+            cfg_path = find_config(cfg) or cfg_path
         grid = g.get("grid") or {}
         fixed = g.get("set") or {}
         if not isinstance(grid, Mapping) or not all(

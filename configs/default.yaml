@@ -4,7 +4,7 @@
 # (the oracle run). About 2 minutes on 2 cores.
 # Achieves: what ppo_contextual.yaml does (beta - 3/4 at all 12 grid points in 5 of 5
 # seeds). Results: results/contextual/ and results/README.md.
-#   creep demo                       (= creep demo --config configs/default.yaml --seed 0)
+#   creep demo                       (= creep demo --config default --seed 0)
 name: default
 algo: ppo
 seed: 0

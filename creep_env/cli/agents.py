@@ -60,7 +60,20 @@ def _load(args: argparse.Namespace, algo: str | None = None) -> Any:
         overrides["seed"] = args.seed
     if algo is not None:
         overrides["algo"] = algo
-    return load_config(args.config, overrides)
+    return load_config(_config_file(args.config), overrides)
+
+
+def _config_file(ref: str) -> Path:
+    """--config as a file: a path, or the name of a maintained config (shipped or here).
+    A missing *.yaml path is left to ``load_config``, which says it cannot read it."""
+    from creep_env.config_files import ConfigNotFoundError, find_config, resolve_config
+
+    if find_config(ref) is None and Path(ref).suffix in (".yaml", ".yml"):
+        return Path(ref)
+    try:
+        return resolve_config(ref)
+    except ConfigNotFoundError as exc:
+        raise AgentsCommandError(f"--config {exc}") from None
 
 
 def _default_out(cfg: Any) -> Path:
@@ -221,11 +234,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         shutil.rmtree(out)
     out.mkdir(parents=True)
     (out / _DEMO_MARKER).write_text("written by creep demo; removed by the next demo\n")
-    cfg = load_config(args.config, {"seed": args.seed})
-    print(f"demo: training {args.config} (seed {cfg.seed}, {cfg.total_steps:,} env steps)")
+    config = _config_file(args.config)
+    cfg = load_config(config, {"seed": args.seed})
+    print(f"demo: training {config} (seed {cfg.seed}, {cfg.total_steps:,} env steps)")
     ev = train(cfg, out / "ppo", argv=_argv(args), quiet=args.quiet)
     _print_evaluation(ev, out / "ppo")
-    oracle = load_config(args.config, {"seed": args.seed, "algo": "oracle"})
+    oracle = load_config(config, {"seed": args.seed, "algo": "oracle"})
     run_baseline(oracle, out / "oracle", argv=_argv(args), quiet=True)
     summaries = compare_runs([out / "ppo", out / "oracle"], out / "compare")
     print()
@@ -236,7 +250,9 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 def _add_run_args(p: argparse.ArgumentParser, need_config: bool) -> None:
     """Add the arguments ``train`` and ``baseline`` share (config, seed, overrides, folder)."""
-    p.add_argument("--config", required=need_config, help="experiment config (YAML)")
+    p.add_argument(
+        "--config", required=need_config, help="experiment config: a YAML file or a name (default)"
+    )
     p.add_argument("--seed", type=int, default=None, help="seed (overrides the config)")
     p.add_argument(
         "--set",
@@ -310,7 +326,7 @@ def _add_demo(sub: Any) -> None:
         "demo",
         help="the main job: train the default config, evaluate, compare with the optimum",
     )
-    p.add_argument("--config", default=os.path.join("configs", "default.yaml"))
+    p.add_argument("--config", default="default", help="config file or name (default: default)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default=os.path.join("runs", "demo"))
     p.add_argument("--quiet", action="store_true", help="no progress bar")

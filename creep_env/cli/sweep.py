@@ -22,7 +22,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             "creep sweep needs the [train] extra: pip install 'creep_env[train]'"
         ) from None
     from agents.sweep import expand, load_sweep, make_executor, run_sweep
+    from creep_env.config_files import find_config
 
+    args.sweep = str(find_config(args.sweep) or args.sweep)  # a path, or a shipped name
     if args.dry_run:
         specs = expand(load_sweep(args.sweep))
         for s in specs:
@@ -50,7 +52,7 @@ def register(sub: Any) -> None:
         "is finished when its evaluation.json exists; a half-done run resumes from its last "
         "checkpoint. Writes OUT/sweep.json and OUT/compare/.",
     )
-    p.add_argument("sweep", help="sweep file (YAML)")
+    p.add_argument("sweep", help="sweep file (YAML), or a shipped one's name (benchmark/sweep)")
     p.add_argument(
         "--backend",
         choices=("local", "ray"),
