@@ -1,6 +1,6 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
 # ordered encoding, best of three starts within the issue's budget of 1M env steps: the
-# working hexapod configuration (results/insects/README.md, "Eighth round"). It is
+# working hexapod configuration (results/insects/rounds/10-eighth-round.md, "Eighth round"). It is
 # results/insects/configs/ppo_hexapod_budget.yaml (the seventh round) with three starts
 # instead of two. Each start is ppo_hexapod_512.yaml (the fifth round, same folder), seed
 # from SeedSequence(seed); all three stop at 98,304 steps, and the one whose

@@ -3,7 +3,7 @@
 # results/experiment/configs/ppo_ordered_sb3_defaults.yaml is the control).
 # Achieves: the crawl 1423 at beta - 3/4 in 39 of 40 runs (10 seeds at each of beta 0.80,
 # 0.85, 0.90, 0.95), 0.3-0.4 s to 99% of the optimum. Results: results/fixed_beta/;
-# why these values, and what each changes: results/README.md ("What makes PPO work").
+# why these values, and what each changes: results/experiment/rounds/04-what-makes-ppo-work.md ("What makes PPO work").
 #   creep train --config configs/ppo_ordered.yaml --seed 0 --set env.beta=0.85
 name: ppo_ordered
 algo: ppo

@@ -1,6 +1,6 @@
 # Fixed-beta PPO, raw encoding (the action is the gait formula: phases of legs 2-4 and
 # the four placements), with the three changes that let PPO reach the crawl
-# (results/README.md, "The raw encoding"); nothing in it comes from the known optimum:
+# (results/raw/rounds/01-the-raw-encoding.md, "The raw encoding"); nothing in it comes from the known optimum:
 # - the continued margin as the reward (Def. 10 wherever it is finite; the held gait
 #   less 2 strides per cycle unsupported where it is -inf);
 # - the phases read modulo the cycle instead of clipped to the box edge, where both

@@ -1,5 +1,5 @@
 # Contextual PPO, raw encoding: one policy for every duty factor in [0.76, 0.98]
-# (observation: beta), evaluated on a 12-point grid (results/README.md, "The raw
+# (observation: beta), evaluated on a 12-point grid (results/raw/rounds/01-the-raw-encoding.md, "The raw
 # encoding", "Contextual raw policy"). The settings of configs/ppo_raw.yaml (continued
 # margin, wrapped phases, annealed exploration std) with four changes, none from the
 # known answer:

@@ -1,6 +1,6 @@
 # PPO on creep_env/CreepingGaitWalk-v0 (walking step by step, docs/walk.md): the agent
 # lifts and places each foot as the machine walks; evaluation by agents.walk.
-# The working configuration (results/walk/README.md, "PPO, working configuration"):
+# The working configuration (results/walk/rounds/07-working-configuration.md, "PPO, working configuration"):
 # results/walk/configs/ppo_walk_tuned.yaml (a discount per unit of time; the std learned
 # for the first half of the run, then annealed with the step size following it) with two
 # generic changes: the std starts at exp(-1) instead of exp(-0.5), and GAE's lambda is 1

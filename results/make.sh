@@ -27,5 +27,5 @@ sh results/walk/make.sh
 # baseline on every formula-based id, 5 seeds, one run at a time (resumable)
 $C sweep configs/benchmark/sweep.yaml --max-parallel 1
 $P -m agents.leaderboard runs/benchmark --out results/benchmark
-# Rediscovery from the raw gait formula (issue 11; results/README.md, "The raw encoding")
+# Rediscovery from the raw gait formula (issue 11; results/raw/rounds/01-the-raw-encoding.md, "The raw encoding")
 sh results/raw/make.sh

@@ -33,8 +33,10 @@ def _run(cmd: list[str], cwd: Path, timeout: float) -> subprocess.CompletedProce
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     src, dist = tmp_path_factory.mktemp("src"), tmp_path_factory.mktemp("dist")
     for name in BUILD_INPUTS:
-        copy = shutil.copytree if (REPO / name).is_dir() else shutil.copy2
-        copy(REPO / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
+        if (REPO / name).is_dir():
+            shutil.copytree(REPO / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(REPO / name, src / name)
     out = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-w", str(dist), "."], src, 600)
     assert out.returncode == 0
     assert "deprecat" not in (out.stdout + out.stderr).lower()  # e.g. a TOML-table license

@@ -1,5 +1,5 @@
 """How straight a contextual raw policy's mean gait is over beta: the phase error of the
-touchdowns of legs 3 and 4 at each grid beta (results/README.md, "The raw encoding").
+touchdowns of legs 3 and 4 at each grid beta (results/raw/rounds/01-the-raw-encoding.md).
 
 Run from the repository root: ``.venv/bin/python results/raw/bow.py RUN_DIR ...``
 (``results/raw/make.sh`` writes its output to ``results/raw/bow.md``). For each finished

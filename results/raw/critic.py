@@ -1,5 +1,5 @@
 """The value baseline of a contextual raw run against the reward spread of its action
-noise, from one checkpoint (results/README.md, "The raw encoding").
+noise, from one checkpoint (results/raw/rounds/01-the-raw-encoding.md, "The raw encoding").
 
     .venv/bin/python results/raw/critic.py RUN_DIR STEP
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 11, rediscovery from the raw gait formula (results/README.md, "The raw
+# Issue 11, rediscovery from the raw gait formula (results/raw/rounds/01-the-raw-encoding.md, "The raw
 # encoding"). Run from the repository root (results/make.sh calls it). Finished runs in
 # runs/raw/ (gitignored) are skipped, so this resumes.
 set -e

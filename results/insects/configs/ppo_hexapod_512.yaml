@@ -1,5 +1,5 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
-# ordered encoding: the fifth round's configuration (results/insects/README.md, "Fifth
+# ordered encoding: the fifth round's configuration (results/insects/rounds/07-fourth-and-fifth-rounds.md, "Fifth
 # round"), which finds the oracle's best, the wave gait 164253, at >= 99% of its optimum
 # in 27 of 30 seeds; ppo_hexapod.yaml runs three starts of it and keeps the best. It is
 # ppo_hexapod_annealed.yaml (the third round: free sort keys, a tanh-bounded mean, the

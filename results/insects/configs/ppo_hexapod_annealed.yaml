@@ -1,5 +1,5 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
-# ordered encoding: the third round's configuration (results/insects/README.md, "Third
+# ordered encoding: the third round's configuration (results/insects/rounds/06-third-round.md, "Third
 # round"), the wave gait 164253 at >= 99% of its optimum in 7, 9 and 9 of 10 seeds at
 # beta 0.85, 0.9, 0.95. It is ppo_hexapod_bounded.yaml (free sort keys, tanh-bounded
 # mean) with a late exploration schedule: the std is learned for the first 10% of the

@@ -1,5 +1,5 @@
 # Fixed-beta PPO on the hexapod (default body), ordered encoding, with the two changes of
-# results/insects/README.md ("Keys and means inside the box"): the sort keys read without
+# results/insects/rounds/05-second-round.md ("Keys and means inside the box"): the sort keys read without
 # saturation (env key_actions: free) and the Gaussian's mean tanh-bounded to the box
 # (ppo.bounded_mean), so no coordinate's mean can sit past a face of the box, where the
 # clipped samples carry no signal. Everything else is ppo_hexapod_baseline.yaml's.

@@ -1,6 +1,6 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
 # ordered encoding, best of two starts within the issue's budget of 1M env steps, on the
-# whole budget's schedules (results/insects/README.md, "Seventh round"). Each start is
+# whole budget's schedules (results/insects/rounds/09-seventh-round.md, "Seventh round"). Each start is
 # ppo_hexapod_512.yaml (the fifth round), seed from SeedSequence(seed); both stop at 98,304
 # steps (the end of the learned-std phase), and the one whose deterministic gait has
 # the higher margin there (the env's reward) is trained on until the budget is spent,

@@ -1,6 +1,6 @@
 # Fixed-beta PPO on the hexapod (6 legs, LegGeometry.default(6): hips 2, 0, -2, reach 1),
 # ordered encoding, best of two starts within the issue's budget of 1M env steps
-# (results/insects/README.md, "Sixth round"). Each start is ppo_hexapod_512.yaml (the
+# (results/insects/rounds/08-sixth-round.md, "Sixth round"). Each start is ppo_hexapod_512.yaml (the
 # fifth round: free sort keys, a tanh-bounded mean, the std learned for the first 10%
 # of the steps and then annealed, 512-env one-step rollouts) on a run of 884,736 steps;
 # both stop at 98,304 steps (just past their learned-std phase, 10% of 884,736), and

@@ -1,4 +1,4 @@
-# The third round of the insect-gait experiment (results/insects/README.md, "Third round:
+# The third round of the insect-gait experiment (results/insects/rounds/06-third-round.md, "Third round:
 # a late exploration schedule"): results/insects/configs/ppo_hexapod_annealed.yaml, ten seeds at each of the
 # issue's three duty factors, the done-when check (seed 31 at beta = 0.87, which no
 # other committed run used), and one seed each of the same configuration as a contextual

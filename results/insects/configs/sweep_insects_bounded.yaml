@@ -1,4 +1,4 @@
-# The second round of the insect-gait experiment (results/insects/README.md, "Keys and
+# The second round of the insect-gait experiment (results/insects/rounds/05-second-round.md, "Keys and
 # means inside the box"): PPO with free sort keys and a bounded mean
 # (results/insects/configs/ppo_hexapod_bounded.yaml) on the default hexapod body, the check of the issue's
 # "done when" (a seed and a beta no other run used, for both hexapod configs), the tight

@@ -1,4 +1,4 @@
-# The eighth round of the insect-gait experiment (results/insects/README.md, "Eighth
+# The eighth round of the insect-gait experiment (results/insects/rounds/10-eighth-round.md, "Eighth
 # round: three starts"): configs/ppo_hexapod.yaml (the seventh round with three
 # starts instead of two), seeds 0-9 and 10-19 at each of the issue's three duty
 # factors, the done-when check (seed 61 at beta = 0.92, which no other committed run

@@ -1,4 +1,4 @@
-# The fifth round of the insect-gait experiment (results/insects/README.md, "Fifth round:
+# The fifth round of the insect-gait experiment (results/insects/rounds/07-fourth-and-fifth-rounds.md, "Fifth round:
 # rollouts of 512"): results/insects/configs/ppo_hexapod_512.yaml (the third round's configuration with
 # one-step rollouts of 512 envs instead of 256), ten seeds at each of the issue's three
 # duty factors, the done-when check (seed 37 at beta = 0.91, which no other committed

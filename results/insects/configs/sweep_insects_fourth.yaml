@@ -1,4 +1,4 @@
-# A fourth round of the insect-gait experiment, a negative result (results/insects/README.md,
+# A fourth round of the insect-gait experiment, a negative result (results/insects/rounds/07-fourth-and-fifth-rounds.md,
 # "Fourth round: a smaller step size"): results/insects/configs/ppo_hexapod_annealed.yaml with the step
 # size 1e-3 instead of 3e-3 (a pilot on the three seeds that failed at beta 0.85 had all
 # three find the wave gait), ten seeds at beta 0.85 and 0.9; stopped after one seed at

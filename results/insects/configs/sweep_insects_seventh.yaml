@@ -1,4 +1,4 @@
-# The seventh round of the insect-gait experiment (results/insects/README.md, "Seventh
+# The seventh round of the insect-gait experiment (results/insects/rounds/09-seventh-round.md, "Seventh
 # round: two starts on the budget's schedules"): results/insects/configs/ppo_hexapod_budget.yaml (the
 # sixth round's two starts, the kept one on the schedules of the whole 983,040-step
 # budget instead of its own 884,736 steps), seeds 0-9 and 10-19 at each of the issue's

@@ -1,4 +1,4 @@
-# The sixth round of the insect-gait experiment (results/insects/README.md, "Sixth round:
+# The sixth round of the insect-gait experiment (results/insects/rounds/08-sixth-round.md, "Sixth round:
 # best of two starts"): results/insects/configs/ppo_hexapod_restarts.yaml (two starts of the fifth round's
 # configuration, the better at 98,304 env steps trained on, 983,040 env steps in all),
 # ten seeds at each of the issue's three duty factors, ten more (10-19) that no earlier

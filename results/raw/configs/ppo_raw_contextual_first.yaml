@@ -1,4 +1,4 @@
-# The first contextual raw configuration (0 of 5; results/README.md, "The raw encoding",
+# The first contextual raw configuration (0 of 5; results/raw/rounds/01-the-raw-encoding.md, "The raw encoding",
 # rows ppo_raw_contextual of results/raw/compare.md): one policy for every duty factor in
 # [0.76, 0.98] (observation: beta), evaluated on a 12-point grid; the settings of
 # configs/ppo_raw.yaml (continued margin, wrapped phases, annealed exploration) over

@@ -1,7 +1,7 @@
 # PPO on creep_env/CreepingGaitWalk-v0 (walking step by step, docs/walk.md): the agent
 # lifts and places each foot as the machine walks; evaluation by agents.walk.
 #   creep train --config results/walk/configs/ppo_walk_baseline.yaml --seed 0 --set env.beta=0.95
-# The first experiment (results/walk/README.md, "The baseline runs"): a discount per
+# The first experiment (results/walk/rounds/03-first-configuration.md, "The baseline runs"): a discount per
 # decision and a learned exploration std; 0 of 8 seeds reach 0.95 of the optimum. The
 # working configuration is configs/ppo_walk.yaml.
 name: ppo_walk_baseline

@@ -1,4 +1,4 @@
-# The walking env's second PPO configuration (results/walk/README.md, "PPO, second
+# The walking env's second PPO configuration (results/walk/rounds/05-second-configuration.md, "PPO, second
 # configuration"): results/walk/configs/ppo_walk_baseline.yaml with a discount per unit of time
 # instead of per decision, and an exploration std that is learned for the first half of
 # the run and then annealed, with the step size following it down. 3 of 10 seeds at
