@@ -20,13 +20,18 @@ from numpy.typing import NDArray
 
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.envs.creeping_gait import GaitTask
-from creep_env.envs.encodings import sequence_legs_batch
 from creep_env.gait import EVENT_TOL, GaitFormula
 
 BETAS = (0.80, 0.85, 0.90, 0.95)
 N = 81_920  # the random-search baseline's budget (configs/random.yaml)
 SEED = 0
 CRAWL = (1, 4, 2, 3)
+
+
+def touchdown_order(phi: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Each row's legs in touchdown order, ties by leg number (GaitFormula.sequence_legs)."""
+    order: NDArray[np.intp] = np.argsort(phi, axis=1, kind="stable") + 1
+    return order
 
 
 def creeping(beta: NDArray[np.float64], phi: NDArray[np.float64]) -> NDArray[np.bool_]:
@@ -45,12 +50,13 @@ def creeping(beta: NDArray[np.float64], phi: NDArray[np.float64]) -> NDArray[np.
 def evaluate(task: GaitTask, actions: NDArray[np.float32], beta: float) -> dict[str, float]:
     b, g, d, p = task.encoding.decode_batch(actions, np.full(len(actions), beta))
     m = batch_min_longitudinal_margin(b, g, d, p, validate=False)
-    seq = sequence_legs_batch(p)
+    seq = touchdown_order(p)
     crawl = np.all(seq == np.array(CRAWL), axis=1)
     creep = creeping(b, p)
-    for k in range(min(2000, len(actions))):  # the vector test against the model's own flag
+    for k in range(min(2000, len(actions))):  # the vector tests against the model's own
         gait = GaitFormula(b[k, 0], g[k].tolist(), d[k].tolist(), p[k].tolist())
         assert bool(creep[k]) == gait.is_creeping, k
+        assert tuple(seq[k]) == gait.sequence_legs, k
     opt = beta - 0.75
     return {
         "creeping": float(creep.mean()),
@@ -93,7 +99,7 @@ def main() -> None:
             grid = np.array(list(itertools.product((-1.0, 1.0), repeat=dim)), dtype=np.float32)
             b, g, d, p = task.encoding.decode_batch(grid, np.full(len(grid), beta))
             m = batch_min_longitudinal_margin(b, g, d, p, validate=False)
-            seq = sequence_legs_batch(p)
+            seq = touchdown_order(p)
             crawl = np.all(seq == np.array(CRAWL), axis=1)
             opt = beta - 0.75
             hit = crawl & (m >= 0.99 * opt)

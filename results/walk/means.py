@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.config import config_from_dict, read_yaml
+from agents.config import load_config
 from creep_env.envs.walk import CreepingGaitWalkEnv
 
 STDS_PAST = 4.0
@@ -37,7 +37,7 @@ def one_run(run: Path) -> dict[str, Any]:
     from stable_baselines3 import PPO
 
     torch.set_num_threads(1)
-    cfg = config_from_dict(read_yaml(run / "config.yaml"), str(run / "config.yaml"))
+    cfg = load_config(run / "config.yaml")
     env = CreepingGaitWalkEnv(**cfg.env_kwargs())
     model = PPO.load(str(run / "model.zip"), device="cpu")
     std = np.exp(model.policy.log_std.detach().numpy().astype(np.float64))

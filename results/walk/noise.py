@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.config import config_from_dict, read_yaml
+from agents.config import load_config
 from creep_env.envs.walk import CreepingGaitWalkEnv, GaitController
 from creep_env.paper import eq78_gait
 
@@ -60,7 +60,7 @@ def one_run(
     from stable_baselines3 import PPO
 
     torch.set_num_threads(1)
-    cfg = config_from_dict(read_yaml(run / "config.yaml"), str(run / "config.yaml"))
+    cfg = load_config(run / "config.yaml")
     kw = {k: v for k, v in cfg.env_kwargs().items() if k != "start"}
     env = CreepingGaitWalkEnv(**kw)
     model = PPO.load(str(run / "model.zip"), device="cpu")

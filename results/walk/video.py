@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from gymnasium.wrappers import RecordVideo
 
-from agents.config import config_from_dict, read_yaml
+from agents.config import load_config
 from creep_env.envs.walk import CreepingGaitWalkEnv, GaitController
 from creep_env.paper import eq78_gait
 
@@ -46,7 +46,7 @@ def main() -> None:
 
         run = Path(args.run)
         name = run.name
-        cfg = config_from_dict(read_yaml(run / "config.yaml"), str(run / "config.yaml"))
+        cfg = load_config(run / "config.yaml")
         kw = {k: v for k, v in cfg.env_kwargs().items() if k != "start"}
         base = CreepingGaitWalkEnv(render_mode="rgb_array", **kw)
         model = PPO.load(run / "model.zip", device="cpu")
