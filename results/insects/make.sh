@@ -5,7 +5,7 @@
 # (runs/insects/, runs/insects_bounded/, runs/insects_annealed/, runs/insects_fourth/,
 # runs/insects_fifth/ to runs/insects_eighth/, gitignored;
 # finished runs are skipped, so this resumes), the census of the representation,
-# comparisons, per-seed tables and gait figures, all pasted into README.md.
+# comparisons, per-seed tables and gait figures, all pasted into README.md and rounds/*.md (paste.py).
 set -e
 C=.venv/bin/creep
 I=runs/insects
@@ -68,7 +68,7 @@ hexapod_round() {
 # contextual, octopod and tight body
 hexapod_round $Q/sweep_insects_annealed.yaml runs/insects_annealed ppo_hexapod_annealed \
   annealed 0.87 31
-# after the third round: is the anneal's start the lever at beta = 0.85? (README, "Is the
+# after the third round: is the anneal's start the lever at beta = 0.85? (rounds/06-third-round.md, "Is the
 # anneal's start the lever")
 A=runs/insects_anneal_start
 for spec in "t2 0.2 0 1 2 3 4 5 6 7 8 9" "t3 0.3 4 5 8"; do
@@ -82,7 +82,7 @@ for spec in "t2 0.2 0 1 2 3 4 5 6 7 8 9" "t3 0.3 4 5 8"; do
   done
 done
 $C compare $A/ppo_hexapod_t2 $A/ppo_hexapod_t3 --out $R/anneal_start > /dev/null
-# fourth round, a negative result ($Q/ppo_hexapod_annealed.yaml with step size 1e-3; README,
+# fourth round, a negative result ($Q/ppo_hexapod_annealed.yaml with step size 1e-3; rounds/07,
 # "Fourth round"): ten seeds at beta 0.85 and 0.9, one at 0.95
 F=runs/insects_fourth
 $C sweep $Q/sweep_insects_fourth.yaml --max-parallel 1
@@ -93,7 +93,7 @@ $C compare $F/ppo_hexapod_lr1e3/beta=0.85 $F/ppo_hexapod_lr1e3/beta=0.9 \
 .venv/bin/python $R/seeds.py $F/ppo_hexapod_lr1e3/beta=0.85/seed_* \
   $F/ppo_hexapod_lr1e3/beta=0.9/seed_* $F/ppo_hexapod_lr1e3/beta=0.95/seed_* \
   > $R/seeds_fourth.md
-# fifth round ($Q/ppo_hexapod_512.yaml: the third round's with 512-env rollouts; README,
+# fifth round ($Q/ppo_hexapod_512.yaml: the third round's with 512-env rollouts; rounds/07,
 # "Fifth round"): ten seeds per beta, the done-when check (seed 37, beta 0.91) and one
 # seed each contextual, octopod and tight body
 hexapod_round $Q/sweep_insects_fifth.yaml runs/insects_fifth ppo_hexapod_512 fifth 0.91 37
@@ -109,7 +109,7 @@ restarts_round() {
     $H/beta=0.95/seed_*/ $H/beta=$5/seed_*/ > $R/restarts_$4.md
 }
 # sixth round ($Q/ppo_hexapod_restarts.yaml: two starts of the fifth round's
-# configuration, the better at 98,304 env steps trained on; README, "Sixth round"):
+# configuration, the better at 98,304 env steps trained on; rounds/08-sixth-round.md):
 # first, what the fifth round's runs played at 98,304 steps; then the round (done-when:
 # seed 41, beta 0.93), the timings at 0.95, a trapped gait, and two ablations (one start
 # on the kept start's schedule, one start of half the budget)
@@ -125,14 +125,14 @@ for abl in 884k half; do
     > $R/seeds_sixth_$abl.md
 done
 # seventh round ($Q/ppo_hexapod_budget.yaml: the sixth round's two starts, the kept
-# one on the schedules of the whole budget; README, "Seventh round"): first, where the
+# one on the schedules of the whole budget; rounds/09-seventh-round.md): first, where the
 # fifth round's runs were at 884,736 steps (the kept start's last step); then the round
 # (done-when: seed 53, beta 0.89)
 .venv/bin/python $R/at_step.py 884736 $P/beta=0.85/seed_*/ $P/beta=0.9/seed_*/ \
   $P/beta=0.95/seed_*/ > $R/fifth_at_884736.md
 restarts_round $Q/sweep_insects_seventh.yaml runs/insects_seventh ppo_hexapod_budget \
   seventh 0.89 53
-# eighth round (configs/ppo_hexapod.yaml: the seventh round with three starts; README,
+# eighth round (configs/ppo_hexapod.yaml: the seventh round with three starts; rounds/10,
 # "Eighth round"; done-when: seed 61, beta 0.92)
 restarts_round $Q/sweep_insects_eighth.yaml runs/insects_eighth ppo_hexapod_three \
   eighth 0.92 61

@@ -46,7 +46,7 @@ $P results/walk/noise.py runs/walk_tuned/b85_s0 runs/walk_tuned/b85_s1 runs/walk
 $P results/walk/noise.py runs/walk/b95_s0 runs/walk/b85_s3 > results/walk/noise.json
 $P results/walk/video.py eq78 --beta 0.95 --out results/walk/video
 $P results/walk/video.py runs/walk/b95_s0 --out results/walk/video
-# a third configuration, tried at the end of a session (README, "A lower starting std"):
+# a third configuration, tried at the end of a session (rounds/06-lower-starting-std.md):
 # results/walk/configs/ppo_walk_tuned.yaml with the std started at exp(-1) instead of exp(-0.5)
 mkdir -p runs/walk_lowstd
 for b in 0.85 0.95; do
@@ -60,7 +60,7 @@ for b in 0.85 0.95; do
   done
 done
 $P results/walk/plot.py --out results/walk/lowstd runs/walk_lowstd/b*
-# configs/ppo_walk.yaml with GAE lambda 0.99 (README, "PPO, working configuration"):
+# configs/ppo_walk.yaml with GAE lambda 0.99 (rounds/07-working-configuration.md):
 # 10 seeds at each beta, the unused seed 12, nine more unused seeds at beta 0.85, and
 # the ablation with the second configuration's starting std exp(-0.5)
 L=runs/walk_lam99
