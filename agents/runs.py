@@ -32,13 +32,14 @@ import contextlib
 import csv
 import io
 import json
+import math
 import os
 import platform
 import shlex
 import sys
 import tempfile
 import time
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
@@ -52,12 +53,18 @@ __all__ = [
     "atomic_write_json",
     "atomic_write_text",
     "check_owner",
+    "check_schema",
+    "clear_failed_start",
+    "config_hash",
     "curve_text",
     "find_runs",
+    "has_results",
     "is_finished",
     "lock_path",
     "read_curve",
     "read_evaluation",
+    "read_json",
+    "recorded_config",
     "write_header",
 ]
 
@@ -140,20 +147,150 @@ def atomic_write_json(path: str | Path, data: Any) -> None:
     atomic_write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
 
 
+MAX_JSON_BYTES = 64_000_000
+"""Largest run file read as JSON (a manifest, an evaluation, a selection, meta.json)."""
+
+Check = Callable[[Any], str | None]
+"""A value check of a ``read_json`` schema: ``None`` if fine, else what it must be."""
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _is_number(v: Any) -> bool:
+    return (_is_int(v) or isinstance(v, float)) and math.isfinite(v)
+
+
+def INT_GE0(v: Any) -> str | None:
+    """An int >= 0."""
+    return None if _is_int(v) and v >= 0 else "an integer >= 0"
+
+
+def FLOAT_GE0(v: Any) -> str | None:
+    """A finite number >= 0."""
+    return None if _is_number(v) and v >= 0 else "a finite number >= 0"
+
+
+def NUMBER(v: Any) -> str | None:
+    """A finite number."""
+    return None if _is_number(v) else "a finite number"
+
+
+def BOOL(v: Any) -> str | None:
+    """true or false."""
+    return None if isinstance(v, bool) else "true or false"
+
+
+def STR(v: Any) -> str | None:
+    """A string."""
+    return None if isinstance(v, str) else "a string"
+
+
+def LIST(v: Any) -> str | None:
+    """A list."""
+    return None if isinstance(v, list) else "a list"
+
+
+def DICT(v: Any) -> str | None:
+    """An object."""
+    return None if isinstance(v, dict) else "an object"
+
+
+def optional(check: Check) -> Check:
+    """``check`` or null."""
+
+    def opt(v: Any) -> str | None:
+        why = check(v)
+        return None if v is None or why is None else f"{why} or null"
+
+    return opt
+
+
+def list_of(check: Check, min_len: int = 0) -> Check:
+    """A list of at least ``min_len`` items, each passing ``check``."""
+
+    def items(v: Any) -> str | None:
+        if not isinstance(v, list) or len(v) < min_len or any(check(x) for x in v):
+            probe = check(None) or "items"
+            return f"a list of {min_len} or more ({probe})"
+        return None
+
+    return items
+
+
+def check_schema(data: Any, schema: Mapping[str, Check], where: str) -> None:
+    """``RunError`` naming ``where`` and the first key that is missing or of the wrong
+    type or range (``schema``: key -> check; keys not in it are not checked)."""
+    if not isinstance(data, dict):
+        raise RunError(f"{where}: must be a JSON object, got a {type(data).__name__}")
+    for key, check in schema.items():
+        if key not in data:
+            raise RunError(f"{where}: key '{key}' is missing (an edited or foreign file)")
+        why = check(data[key])
+        if why is not None:
+            raise RunError(f"{where}: key '{key}' must be {why}, got a {type(data[key]).__name__}")
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a JSON number")
+
+
+def read_json(path: str | Path, schema: Mapping[str, Check] | None = None) -> Any:
+    """The guarded reader of a JSON run file a user can edit: not through a symlink, at
+    most ``MAX_JSON_BYTES``, UTF-8, strict JSON (no NaN), not nested beyond Python's
+    recursion, and with ``schema`` an object with those keys of those types; every
+    error is one ``RunError`` line naming the file (and the key)."""
+    p = Path(path)
+    try:
+        fd = open_in_folder(p, os.O_RDONLY)
+    except FileNotFoundError:
+        raise RunError(f"{p}: no such file") from None
+    except OSError as exc:
+        raise RunError(f"cannot read {p}: {exc.strerror}") from None
+    with os.fdopen(fd, "rb") as fh:
+        raw = fh.read(MAX_JSON_BYTES + 1)
+    if len(raw) > MAX_JSON_BYTES:
+        raise RunError(f"{p}: larger than {MAX_JSON_BYTES:,} bytes; not a run file")
+    try:
+        data = json.loads(raw.decode("utf-8"), parse_constant=_no_constant)
+    except UnicodeDecodeError as exc:
+        raise RunError(f"{p}: not UTF-8 text (byte {exc.start})") from None
+    except json.JSONDecodeError as exc:
+        raise RunError(f"{p}: not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise RunError(f"{p}: the JSON is nested too deeply") from None
+    except ValueError as exc:
+        raise RunError(f"{p}: {exc}") from None
+    if schema is not None:
+        check_schema(data, schema, str(p))
+    return data
+
+
+EVALUATION_SCHEMA: dict[str, Check] = {
+    "success": BOOL,
+    "ratio_min": NUMBER,
+    "sequences": LIST,
+    "points": list_of(DICT),
+    "env_steps": INT_GE0,
+    "wall_time": FLOAT_GE0,
+    "steps_to_success": optional(INT_GE0),
+    "wall_to_success": optional(FLOAT_GE0),
+}
+"""What ``creep compare`` and a sweep read from ``evaluation.json``."""
+
+
 def is_finished(run_dir: str | Path) -> bool:
     """Whether the run's final evaluation has been written."""
     return (Path(run_dir) / EVALUATION).is_file()
 
 
 def read_evaluation(run_dir: str | Path) -> dict[str, Any]:
-    """The final evaluation of a finished run."""
+    """The final evaluation of a finished run (``read_json`` with ``EVALUATION_SCHEMA``)."""
     p = Path(run_dir) / EVALUATION
-    try:
-        data: dict[str, Any] = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise RunError(f"{run_dir}: not a finished run (no {EVALUATION})") from None
-    except (OSError, json.JSONDecodeError) as exc:
-        raise RunError(f"{p}: cannot read: {exc}") from None
+    if not p.is_file():
+        raise RunError(f"{run_dir}: not a finished run (no {EVALUATION})")
+    data: dict[str, Any] = read_json(p, EVALUATION_SCHEMA)
     return data
 
 
@@ -178,18 +315,42 @@ def lock_path(folder: str | Path, name: str = LOCK) -> Path:
     return Path(folder) / name
 
 
+def open_in_folder(path: str | Path, flags: int) -> int:
+    """``os.open`` of a run file without following a symlink (``O_NOFOLLOW``), so a
+    planted link never makes a run write outside its folder; ``RunError`` names it."""
+    try:
+        return os.open(path, flags | os.O_NOFOLLOW | os.O_CLOEXEC, _FILE_MODE)
+    except OSError:
+        if Path(path).is_symlink():
+            raise RunError(
+                f"{path} is a symbolic link; a run writes only its own files, remove the link"
+            ) from None
+        raise
+
+
+def append_text(path: str | Path, text: str) -> None:
+    """Append ``text`` to a run file (``command.txt``), never through a symlink."""
+    fd = open_in_folder(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
+    with os.fdopen(fd, "a", encoding="utf-8") as fh:
+        fh.write(text)
+
+
 @contextlib.contextmanager
 def hold_lock(folder: str | Path, what: str, name: str = LOCK) -> Iterator[None]:
     """Hold an exclusive ``flock`` on ``folder/name`` (created with the folder) for the
     duration; ``LockedError`` naming the holder's pid if another process holds it.
 
     The lock belongs to the open file: it is released when the process ends, however it
-    ends (kill -9 included), so a stale lock file never blocks a rerun."""
+    ends (kill -9 included), so a stale lock file never blocks a rerun. The file is
+    opened without following a symlink (``open_in_folder``)."""
+    # flock, not the filelock package (4.7): measured 15 us vs 730 us per lock, and
+    # filelock opens the file itself (no O_NOFOLLOW, no pid to name); same line count.
     import fcntl
 
     path = lock_path(folder, name)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fh: IO[str] = open(path, "a+", encoding="utf-8")  # noqa: SIM115  (held across the yield)
+    fd = open_in_folder(path, os.O_RDWR | os.O_CREAT)
+    fh: IO[str] = os.fdopen(fd, "r+", encoding="utf-8")
     try:
         try:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -214,33 +375,121 @@ def lock_run(run_dir: str | Path) -> contextlib.AbstractContextManager[None]:
     return hold_lock(run_dir, "a run")
 
 
+RUN_FILES = (
+    "config.yaml", "command.txt", "meta.json", "progress.csv", "evaluation.md", "gait.png",
+    "model.zip", "best_action.json", "selection.json", "tb", "checkpoints", "candidates",
+)  # fmt: skip
+"""What a run writes into its folder (besides ``.lock`` and ``evaluation.json``)."""
+
+
+def has_results(run_dir: str | Path) -> bool:
+    """Whether ``run_dir`` holds anything a rerun could keep: a final evaluation, a
+    checkpoint manifest (its own or a restart candidate's), a restart selection or a
+    baseline's best action. A folder with a ``config.yaml`` and none of these is a
+    *failed start*: its process ended before its first checkpoint (a late error, a
+    kill), and a resume would start it over from nothing anyway."""
+    run = Path(run_dir)
+    if any((run / f).exists() for f in (EVALUATION, "selection.json", "best_action.json")):
+        return True
+    return any(run.glob("checkpoints/step_*.json")) or any(
+        run.glob("candidates/*/checkpoints/step_*.json")
+    )
+
+
+def clear_failed_start(run_dir: str | Path) -> None:
+    """Remove what a failed start wrote (``RUN_FILES``; nothing else in the folder), so
+    the next run starts clean (no stale TensorBoard events, command lines or rows)."""
+    import shutil
+
+    run = Path(run_dir)
+    if has_results(run):  # pragma: no cover - the callers check first
+        raise RunError(f"{run} holds results; it is not a failed start")
+    for name in RUN_FILES:
+        p = run / name
+        if p.is_dir() and not p.is_symlink():
+            shutil.rmtree(p)
+        elif p.exists() or p.is_symlink():
+            p.unlink()
+
+
+def _recorded_algo(cfg_path: Path) -> Any:
+    """The ``algo`` of a config.yaml that may not load any more (None if unreadable)."""
+    from agents.config import ConfigError, read_yaml
+
+    try:
+        data = read_yaml(cfg_path)
+    except ConfigError:
+        return None
+    return data.get("algo", "ppo") if isinstance(data, Mapping) else None
+
+
+def recorded_config(run_dir: str | Path) -> dict[str, Any] | None:
+    """The resolved config a run folder was made with (its ``config.yaml``, loaded and
+    resolved again as ``creep train`` would), or None without one; ``RunError`` if it does
+    not load."""
+    from agents.config import ConfigError, config_from_dict, config_to_dict, read_yaml
+
+    cfg_path = Path(run_dir) / "config.yaml"
+    if not cfg_path.exists():
+        return None
+    try:
+        return config_to_dict(config_from_dict(read_yaml(cfg_path), str(cfg_path)))
+    except ConfigError as exc:
+        raise RunError(str(exc)) from None
+
+
+def config_hash(config: Mapping[str, Any]) -> str:
+    """A short, stable hash of a resolved config (12 hex digits of SHA-256 of its sorted
+    JSON), which tells the runs of different configs apart (``creep compare``)."""
+    import hashlib
+
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:12]
+
+
 def check_owner(run_dir: str | Path, config: Mapping[str, Any], *, restart: bool) -> bool:
     """Whether ``run_dir`` already holds a run of ``config`` (its ``config.yaml``).
 
-    A folder belongs to the algorithm and config it was started with: a folder of
-    another algorithm, or of another config, raises ``RunError`` (nothing is
-    overwritten). With ``restart`` (a baseline, which keeps no checkpoints) a half-done
-    folder of the same config may be started over; otherwise an existing run must be
+    The caller holds the folder's lock. A folder belongs to the algorithm and config it
+    was started with: a folder of another algorithm, or one with results
+    (``has_results``) of another config, raises ``RunError`` (nothing is overwritten).
+    A *failed start* of the same algorithm (no results: its process failed or was
+    killed before its first checkpoint, so nothing could be resumed) is cleared and
+    replaced, with one line on stderr, and False returned. With ``restart`` (a resume)
+    a folder with results of the same config is continued; otherwise it must be
     resumed, not started again."""
-    from agents.config import ConfigError, config_from_dict, config_to_dict, read_yaml
-
     run = Path(run_dir)
     cfg_path = run / "config.yaml"
     if not cfg_path.exists():
         return False
+    new_algo = config.get("algo")
+    results = has_results(run)
     try:
-        old = config_to_dict(config_from_dict(read_yaml(cfg_path), str(cfg_path)))
-    except ConfigError as exc:
-        raise RunError(f"{exc}; this folder is not reused, choose another --out") from None
-    old_algo, new_algo = old.get("algo"), config.get("algo")
-    if old_algo != new_algo:
+        old = recorded_config(run)
+    except RunError as exc:
+        if results or _recorded_algo(cfg_path) not in (None, new_algo):
+            raise RunError(f"{exc}; this folder is not reused, choose another --out") from None
+        old = None
+    old_algo = None if old is None else old.get("algo")
+    if old is not None and old_algo != new_algo:
         what = "train" if new_algo == "ppo" else f"baseline {new_algo}"
         raise RunError(
             f"{run} holds a {old_algo} run; `creep {what}` does not overwrite it, choose "
             "another --out"
         )
-    if dict(old) != dict(config):
-        raise RunError(f"{run} holds a run with another config; choose another --out")
+    same = old is not None and dict(old) == dict(config)
+    if not results:
+        print(
+            f"creep: {run}: replacing a failed start (it ended before its first checkpoint)",
+            file=sys.stderr,
+        )
+        clear_failed_start(run)
+        return False
+    if not same:
+        raise RunError(
+            f"{run} holds a run with another config; choose another --out (its config is "
+            f"{cfg_path})"
+        )
     if not restart:
         raise RunError(f"{run} already holds a run; use --resume {run} or another --out")
     return True
@@ -263,12 +512,13 @@ def write_header(
     run_dir.mkdir(parents=True, exist_ok=True)
     if not resumed:
         atomic_write_text(run_dir / "config.yaml", yaml.safe_dump(dict(config), sort_keys=False))
-    with open(run_dir / "command.txt", "a", encoding="utf-8") as fh:
-        fh.write(("# resumed\n" if resumed else "") + command_line(argv) + "\n")
+    append_text(
+        run_dir / "command.txt", ("# resumed\n" if resumed else "") + command_line(argv) + "\n"
+    )
     meta_path = run_dir / "meta.json"
     meta: dict[str, Any] = {}
     if meta_path.exists():
-        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+        meta = read_json(meta_path, {"started": STR, "resumed": LIST})
     versions: dict[str, str] = {"python": platform.python_version()}
     for mod in ("creep_env", "numpy", "gymnasium", "torch", "stable_baselines3", "cma"):
         m = sys.modules.get(mod)
@@ -358,7 +608,8 @@ class ProgressLog:
 
     def append(self, row: Mapping[str, Any]) -> None:
         """Add one row (keys ``CURVE_FIELDS``)."""
-        with open(self.path, "a", newline="", encoding="utf-8") as fh:
+        fd = open_in_folder(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
+        with os.fdopen(fd, "a", newline="", encoding="utf-8") as fh:
             csv.DictWriter(fh, fieldnames=CURVE_FIELDS, lineterminator="\n").writerow(
                 {k: row.get(k, "") for k in CURVE_FIELDS}
             )
