@@ -18,6 +18,7 @@ and the range between the 25th and 75th percentiles, one panel per duty factor).
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import statistics
@@ -28,7 +29,14 @@ from pathlib import Path
 from typing import Any
 
 from agents.config import WALK_ENV_ID
-from agents.runs import RunError, atomic_write_json, atomic_write_text, find_runs, read_curve
+from agents.runs import (
+    OutputSet,
+    RunError,
+    config_hash,
+    find_runs,
+    read_evaluation,
+    recorded_config,
+)
 
 __all__ = ["GroupSummary", "compare_runs", "load_run", "summarise"]
 
@@ -145,6 +153,9 @@ class GroupSummary:
     wall_max: float
     failed_sequences: dict[str, int]
     run_dirs: list[str] = field(default_factory=list)
+    config_hashes: list[str] = field(default_factory=list)
+    """The distinct ``seedless_hash`` of the group's runs (one, unless runs that differ
+    only in logging or evaluation settings share the row)."""
 
     @property
     def n(self) -> int:
@@ -173,21 +184,56 @@ class GroupSummary:
             "wall_max": self.wall_max,
             "failed_sequences": self.failed_sequences,
             "run_dirs": self.run_dirs,
+            "config_hashes": self.config_hashes,
         }
 
 
-def load_run(run_dir: Path) -> RunRecord:
-    """Read config.yaml, evaluation.json and progress.csv of one finished run."""
-    import yaml
+CURVE_SCHEMA = ("env_steps", "wall_time", "ratio_min")
+"""The ``progress.csv`` columns a comparison reads, each a finite number."""
 
+
+def _checked_curve(path: Path) -> list[dict[str, str]]:
+    """``progress.csv`` rows, each with the numbers ``CURVE_SCHEMA`` names (one line
+    naming the file, row and column otherwise); a torn last line is dropped."""
     try:
-        config = yaml.safe_load((run_dir / "config.yaml").read_text(encoding="utf-8"))
-        evaluation = json.loads((run_dir / "evaluation.json").read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise RunError(f"{run_dir}: cannot read the run: {exc}") from None
+        with open(path, newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            rows = list(reader)
+            header = reader.fieldnames or []
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise RunError(f"{path}: cannot read the learning curve: {exc}") from None
+    missing = [c for c in CURVE_SCHEMA if c not in header]
+    if missing:
+        raise RunError(f"{path}: line 1, column '{missing[0]}' is missing from the header")
+    if rows and None in rows[-1].values():
+        rows = rows[:-1]  # the torn last line of a killed run
+    for k, row in enumerate(rows, 2):
+        for col in CURVE_SCHEMA:
+            try:
+                ok = math.isfinite(float(row.get(col) or "nan"))
+            except ValueError:
+                ok = False
+            if not ok:
+                raise RunError(f"{path}: line {k}, column '{col}' is not a finite number")
+    return rows
+
+
+def load_run(run_dir: Path) -> RunRecord:
+    """Read config.yaml, evaluation.json and progress.csv of one finished run, each
+    through a guarded reader (no YAML aliases, typed keys, numeric curve columns)."""
+    config = recorded_config(run_dir)
+    if config is None:
+        raise RunError(f"{run_dir}: no config.yaml; not a run folder")
+    evaluation = read_evaluation(run_dir)
     curve_path = run_dir / "progress.csv"
-    curve = read_curve(curve_path) if curve_path.exists() else []
+    curve = _checked_curve(curve_path) if curve_path.exists() else []
     return RunRecord(run_dir, config, evaluation, curve)
+
+
+def seedless_hash(config: dict[str, Any]) -> str:
+    """``config_hash`` of a resolved config without its seed: the same for every seed of
+    one configuration, different for any other setting (the table's 'config hash')."""
+    return config_hash({k: v for k, v in config.items() if k != "seed"})
 
 
 def summarise(runs: Sequence[RunRecord]) -> list[GroupSummary]:
@@ -232,6 +278,7 @@ def summarise(runs: Sequence[RunRecord]) -> list[GroupSummary]:
                 wall_max=max(run_walls),
                 failed_sequences=dict(failed.most_common()),
                 run_dirs=[str(r.run_dir) for r in rs],
+                config_hashes=sorted({seedless_hash(r.config) for r in rs}),
             )
         )
     return out
@@ -251,8 +298,8 @@ def markdown_table(summaries: Sequence[GroupSummary]) -> str:
     head = (
         "| config | algo | encoding | beta | success | margin / optimum: mean ± sd (worst) "
         "| env steps to 99%: median [min, max] | wall s to 99% | wall s per run (max) "
-        "| budget | failed runs settled in |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n"
+        "| budget | failed runs settled in | config hash |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
     )
     rows = []
     for s in summaries:
@@ -264,7 +311,8 @@ def markdown_table(summaries: Sequence[GroupSummary]) -> str:
             f"| {s.ratio_mean:.4f} ± {s.ratio_std:.4f} ({s.ratio_min:.4f}) "
             f"| {_median_range(s.steps_to_success, ',.0f')}{reached} "
             f"| {_median_range(s.wall_to_success, '.1f')} "
-            f"| {s.wall_mean:.1f} ({s.wall_max:.1f}) | {s.total_steps:,} | {failed} |"
+            f"| {s.wall_mean:.1f} ({s.wall_max:.1f}) | {s.total_steps:,} | {failed} "
+            f"| {' '.join(s.config_hashes)} |"
         )
     return head + "\n".join(rows) + "\n"
 
@@ -482,7 +530,7 @@ def _joined(xs: Sequence[float]) -> str:
     return "/".join(f"{x:.6g}" for x in xs)
 
 
-def write_run_tables(runs: Sequence[RunRecord], out_dir: Path) -> None:
+def write_run_tables(runs: Sequence[RunRecord], out: OutputSet) -> None:
     """``runs.csv`` (one row per run; ``phi`` and ``gamma`` of the gait at the first
     evaluation beta) and ``curves.csv`` (every learning-curve row), the data behind the
     table and the figures."""
@@ -501,25 +549,26 @@ def write_run_tables(runs: Sequence[RunRecord], out_dir: Path) -> None:
     for r in sorted(runs, key=lambda r: (r.group_key, int(r.config["seed"]))):
         key = [*r.group_key[:1], r.variant, *r.group_key[2:], int(r.config["seed"])]
         ev = r.evaluation
-        gait = ev["points"][0]["gait"] or {"phi": [], "gamma": []}  # walking: maybe no cycle
+        first = ev["points"][0] if ev["points"] else {}
+        gait = first.get("gait") or {"phi": [], "gamma": []}  # walking: maybe no cycle
         run_rows.append(
             [*key, int(ev["success"]), ev["ratio_min"], "/".join(ev["sequences"]),
              ev.get("steps_to_success"), ev.get("wall_to_success"), ev["env_steps"],
-             ev["wall_time"], _joined(gait["phi"]), _joined(gait["gamma"]), str(r.run_dir)]
+             ev["wall_time"], _joined(gait["phi"]), _joined(gait["gamma"]), str(r.run_dir),
+             config_hash(r.config)]
         )  # fmt: skip
         for row in r.curve:
             curve_rows.append([*key, row["env_steps"], row["wall_time"], row["ratio_min"]])
-    atomic_write_text(
-        out_dir / "runs.csv",
+    out.text(
+        "runs.csv",
         table(
             [*head, "success", "ratio_min", "sequences", "steps_to_success",
-             "wall_to_success", "env_steps", "wall_time", "phi", "gamma", "run_dir"],
+             "wall_to_success", "env_steps", "wall_time", "phi", "gamma", "run_dir",
+             "config_hash"],
             run_rows,
         ),
     )  # fmt: skip
-    atomic_write_text(
-        out_dir / "curves.csv", table([*head, "env_steps", "wall_time", "ratio_min"], curve_rows)
-    )
+    out.text("curves.csv", table([*head, "env_steps", "wall_time", "ratio_min"], curve_rows))
 
 
 def compare_runs(
@@ -535,8 +584,6 @@ def compare_runs(
     cwd = Path.cwd()
     runs = [load_run(d.relative_to(cwd) if d.is_relative_to(cwd) else d) for d in dirs]
     summaries = summarise(runs)  # also labels the variants the figures use
-    out_dir = Path(out)
-    out_dir.mkdir(parents=True, exist_ok=True)
     md = "# Comparison\n\n" + markdown_table(summaries)
     if all(r.n_legs == 4 for r in runs):
         success = (
@@ -554,10 +601,24 @@ def compare_runs(
         "evaluation betas of each run. Steps and wall time to 99%: first learning-curve "
         "evaluation meeting the success criterion, over the seeds that met it.\n"
     )
-    atomic_write_text(out_dir / "compare.md", md)
-    atomic_write_json(out_dir / "compare.json", {"groups": [s.to_dict() for s in summaries]})
-    write_run_tables(runs, out_dir)
-    if figures:
-        plot_margin_vs_beta(runs, out_dir / "margin_vs_beta.png")
-        plot_learning_curves(runs, out_dir / "learning_curves.png")
+    md += (
+        "Config hash: the first 12 hex digits of the SHA-256 of the resolved config "
+        "without its seed (`runs.csv` gives each run's, seed included, as in sweep.json).\n"
+    )
+    # one set: a kill while the figures are drawn leaves the previous set as it was
+    outputs = OutputSet(out, stale=FIGURES)
+    try:
+        outputs.text("compare.md", md)
+        outputs.json("compare.json", {"groups": [s.to_dict() for s in summaries]})
+        write_run_tables(runs, outputs)
+        if figures:
+            plot_margin_vs_beta(runs, outputs.path(FIGURES[0]))
+            plot_learning_curves(runs, outputs.path(FIGURES[1]))
+        outputs.commit()
+    finally:
+        outputs.discard()
     return summaries
+
+
+FIGURES = ("margin_vs_beta.png", "learning_curves.png")
+"""The figures of a comparison (removed from ``out`` by a comparison without them)."""

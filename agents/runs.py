@@ -46,7 +46,9 @@ from typing import IO, Any
 __all__ = [
     "CURVE_FIELDS",
     "EVALUATION",
+    "INCOMPLETE",
     "LockedError",
+    "OutputSet",
     "ProgressLog",
     "RunError",
     "atomic_write_bytes",
@@ -278,6 +280,74 @@ EVALUATION_SCHEMA: dict[str, Check] = {
     "wall_to_success": optional(FLOAT_GE0),
 }
 """What ``creep compare`` and a sweep read from ``evaluation.json``."""
+
+
+INCOMPLETE = "INCOMPLETE"
+"""Marker of a folder whose set of outputs is being replaced (``OutputSet``)."""
+
+
+class OutputSet:
+    """The files of one result set (a comparison's tables and figures, an evaluation's
+    report), written as one: each to a hidden temporary name in ``folder`` (``path``,
+    ``text``, ``json``), then, once all are written, ``commit`` writes the ``INCOMPLETE``
+    marker, renames them all into place, removes ``stale`` names of the old set that the
+    new one lacks, and removes the marker. A kill while the files are drawn leaves the
+    old set untouched (and hidden temporaries only); a kill during the renames, a window
+    of microseconds, leaves the marker. ``discard`` (on an error) removes the
+    temporaries."""
+
+    def __init__(self, folder: str | Path, stale: Sequence[str] = ()) -> None:
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.stale = list(stale)
+        self._staged: dict[Path, Path] = {}
+
+    def path(self, name: str) -> Path:
+        """A temporary file to write ``name`` to (same suffix, for writers that read it)."""
+        final = self.folder / name
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{final.stem}.", suffix=f".part{final.suffix}", dir=self.folder
+        )
+        os.close(fd)
+        self._staged[final] = Path(tmp)
+        return Path(tmp)
+
+    def text(self, name: str, text: str) -> None:
+        """Stage ``name`` with ``text``."""
+        self.path(name).write_text(text, encoding="utf-8")
+
+    def json(self, name: str, data: Any) -> None:
+        """Stage ``name`` with indented strict JSON."""
+        self.text(name, json.dumps(data, indent=2, allow_nan=False) + "\n")
+
+    def commit(self) -> None:
+        """Put the staged files in place as one set (see the class docstring)."""
+        for tmp in self._staged.values():
+            fd = os.open(tmp, os.O_RDONLY)
+            try:
+                os.fchmod(fd, _FILE_MODE)
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+        marker = self.folder / INCOMPLETE
+        names = ", ".join(p.name for p in self._staged)
+        atomic_write_text(marker, f"being replaced: {names}; if this file stays, rerun\n")
+        for final, tmp in self._staged.items():
+            os.replace(tmp, final)
+        for name in self.stale:
+            p = self.folder / name
+            if p not in self._staged and (p.is_file() or p.is_symlink()):
+                p.unlink()
+        _fsync_dir(self.folder)
+        marker.unlink()
+        _fsync_dir(self.folder)
+        self._staged.clear()
+
+    def discard(self) -> None:
+        """Remove the staged temporaries (the old set stays as it was)."""
+        for tmp in self._staged.values():
+            tmp.unlink(missing_ok=True)
+        self._staged.clear()
 
 
 def is_finished(run_dir: str | Path) -> bool:

@@ -29,15 +29,27 @@ current directory, or else to the sweep file's directory.
 from __future__ import annotations
 
 import itertools
+import math
 import os
+import shutil
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from agents.config import RL_ALGOS, check_runnable, load_config, read_yaml
-from agents.runs import atomic_write_json, hold_lock, is_finished, read_evaluation
+from agents.config import RL_ALGOS, check_runnable, config_to_dict, load_config, read_yaml
+from agents.runs import (
+    RunError,
+    atomic_write_json,
+    config_hash,
+    has_results,
+    hold_lock,
+    is_finished,
+    lock_run,
+    read_evaluation,
+    recorded_config,
+)
 from agents.sweep_spec import RunResult, RunSpec, SweepError
 
 __all__ = [
@@ -47,8 +59,10 @@ __all__ = [
     "RunSpec",
     "SerialExecutor",
     "SweepError",
+    "changed_runs",
     "expand",
     "load_sweep",
+    "progress_line",
     "run_one",
     "run_sweep",
 ]
@@ -125,13 +139,32 @@ def load_sweep(path: str | Path) -> Sweep:
             raise SweepError(f"{where}: key 'grid' must map dotted keys to non-empty lists")
         if not isinstance(fixed, Mapping):
             raise SweepError(f"{where}: key 'set' must map dotted keys to values")
+        bad_key = next((k for k in [*grid, *fixed] if not isinstance(k, str)), None)
+        if bad_key is not None:
+            raise SweepError(
+                f"{where}: grid and set keys are dotted config keys (text), got the "
+                f"{type(bad_key).__name__} {str(bad_key)[:40]}"
+            )
         if "seed" in grid or "seed" in fixed:
             raise SweepError(f"{where}: set seeds with 'seeds', not in 'grid' or 'set'")
         seeds = _seeds(g["seeds"], f"{where}: key 'seeds'") if "seeds" in g else top_seeds
         parsed.append(
             {"config": str(cfg_path), "grid": dict(grid), "set": dict(fixed), "seeds": seeds}
         )
-    return Sweep(p, Path(data["out"]), parsed)
+    out = Path(data["out"])
+    if out.exists() and not out.is_dir():
+        raise SweepError(f"{p}: key 'out' is {out}, which is a file; give a folder")
+    total = sum(math.prod(len(v) for v in g["grid"].values()) * len(g["seeds"]) for g in parsed)
+    if total > MAX_SWEEP_RUNS:
+        raise SweepError(
+            f"{p}: {total:,} runs (the grid's product times the seeds); a sweep has at most "
+            f"{MAX_SWEEP_RUNS:,} (MAX_SWEEP_RUNS): split it into several sweep files"
+        )
+    return Sweep(p, out, parsed)
+
+
+MAX_SWEEP_RUNS = 10_000
+"""Most runs one sweep file may expand to (checked before any config is built)."""
 
 
 def _label_value(value: Any, where: str) -> str:
@@ -363,21 +396,95 @@ def run_sweep(
     *,
     log: Callable[[str], None] = print,
     compare: bool = True,
+    rerun_changed: bool = False,
 ) -> list[RunResult]:
     """Expand a sweep, run what is not finished, write ``<out>/sweep.json`` and compare.
 
     Returns the results of every run (finished ones as 'skipped'). The sweep holds an
     exclusive lock on ``out`` (``.sweep.lock``) while it runs: a second sweep on the same
-    folder is refused at once (``LockedError``, naming the first one's pid).
+    folder is refused at once (``LockedError``, naming the first one's pid). A run folder
+    made with another config than the sweep now gives (the sweep file or a config was
+    edited) is refused before any run, or with ``rerun_changed`` removed and run again.
     """
     sweep = load_sweep(sweep_path)
     specs = expand(sweep)
     with hold_lock(sweep.out, "a sweep", SWEEP_LOCK):
+        _check_changed(sweep, specs, rerun_changed, log)
         return _run_locked(sweep, specs, executor, log, compare)
 
 
 SWEEP_LOCK = ".sweep.lock"
 """Lock file of a sweep's ``out`` folder, held while ``creep sweep`` runs."""
+
+
+def changed_runs(specs: Sequence[RunSpec]) -> list[RunSpec]:
+    """The specs whose folder holds results (``has_results``) of another resolved config
+    than the spec's: a stale run of an edited sweep. A failed start of another config
+    is not listed (the run replaces it, ``check_owner``)."""
+    stale = []
+    for spec in specs:
+        if not has_results(spec.run_dir):
+            continue
+        try:
+            old = recorded_config(spec.run_dir)
+        except RunError:
+            old = None  # a config.yaml that no longer loads is another config
+        new = config_to_dict(load_config(spec.config, spec.override_dict()))
+        if old != new:
+            stale.append(spec)
+    return stale
+
+
+def _check_changed(
+    sweep: Sweep, specs: Sequence[RunSpec], rerun_changed: bool, log: Callable[[str], None]
+) -> None:
+    stale = changed_runs(specs)
+    if not stale:
+        return
+    if not rerun_changed:
+        more = f" (and {len(stale) - 1} more)" if len(stale) > 1 else ""
+        raise SweepError(
+            f"run {stale[0].run_dir}{more} was made with another config: --rerun-changed to "
+            f"replace it, or restore the sweep {sweep.path}"
+        )
+    for spec in stale:
+        with lock_run(spec.run_dir):  # not while a `creep train --resume` trains in it
+            for entry in Path(spec.run_dir).iterdir():
+                if entry.name == ".lock":
+                    continue
+                if entry.is_dir() and not entry.is_symlink():
+                    shutil.rmtree(entry)
+                else:
+                    entry.unlink()
+        log(f"removed {spec.run_dir}: made with another config (--rerun-changed)")
+
+
+def progress_line(finished: int, running: int, left: int, elapsed: float, done_now: int) -> str:
+    """``finished 3/10, running 2, left 5, ETA 4 min``: the ETA extrapolates the rate at
+    which this sweep process finished runs (``done_now`` in ``elapsed`` seconds; runs
+    skipped as finished before do not count)."""
+    total = finished + running + left
+    text = f"finished {finished}/{total}, running {running}, left {left}"
+    if done_now and running + left:
+        eta = elapsed / done_now * (running + left)
+        text += f", ETA {_duration(eta)}"
+    return text
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def _parallel(executor: Executor, n: int) -> int:
+    """How many runs the executor runs at once (for the 'running' count)."""
+    if isinstance(executor, SerialExecutor):
+        return 1
+    limit = getattr(executor, "max_parallel", None) or os.cpu_count() or 1
+    return max(1, min(int(limit), n))
 
 
 def _run_locked(
@@ -394,17 +501,29 @@ def _run_locked(
         if is_finished(s.run_dir)
     ]
     log(f"sweep {sweep.path}: {len(specs)} runs, {len(results)} finished, {len(todo)} to run")
+    t0 = time.perf_counter()
+    workers = _parallel(executor, len(todo))
     for k, res in enumerate(executor.map(run_one, todo), 1):
         results.append(res)
         extra = f": {res.error}" if res.error else f" success={res.success}"
-        log(f"[{k}/{len(todo)}] {res.status} {res.run_dir} ({res.wall_time:.1f} s){extra}")
+        left = len(todo) - k
+        running = min(workers, left)
+        status = progress_line(len(results), running, left - running, time.perf_counter() - t0, k)
+        log(f"[{status}] {res.status} {res.run_dir} ({res.wall_time:.1f} s){extra}")
     sweep.out.mkdir(parents=True, exist_ok=True)
     atomic_write_json(
         sweep.out / "sweep.json",
         {
             "sweep": str(sweep.path),
             "runs": [
-                {"run_dir": s.run_dir, "command": " ".join(s.argv()), "label": s.label}
+                {
+                    "run_dir": s.run_dir,
+                    "command": " ".join(s.argv()),
+                    "label": s.label,
+                    "config_hash": config_hash(
+                        config_to_dict(load_config(s.config, s.override_dict()))
+                    ),
+                }
                 for s in specs
             ],
         },

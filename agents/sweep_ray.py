@@ -71,6 +71,33 @@ def _run_packed(
     return replace(result, run_dir=spec.run_dir), packed
 
 
+REACH_TIMEOUT_S = 5.0
+"""How long ``check_reachable`` waits for a Ray head to accept a connection."""
+
+
+def check_reachable(address: str) -> None:
+    """Refuse at once (``SweepError``, one line) a ``HOST:PORT`` or ``ray://HOST:PORT``
+    address that accepts no TCP connection within ``REACH_TIMEOUT_S``: ``ray.init``
+    would retry it for minutes. ``auto`` and addresses without a port are left to Ray."""
+    import socket
+
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        return
+    if not 0 < int(port) < 65536:
+        raise SweepError(f"--address {address}: port {port} is outside 1-65535")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), REACH_TIMEOUT_S):
+            pass
+    except OSError as exc:
+        why = exc.strerror or type(exc).__name__
+        raise SweepError(
+            f"--address {address}: no Ray cluster answers there ({why}); start one with "
+            "`ray start --head` or give its address"
+        ) from None
+
+
 class RayExecutor:
     """Runs the specs as Ray tasks (one CPU each by default)."""
 
@@ -84,6 +111,8 @@ class RayExecutor:
             raise SweepError(f"--max-parallel must be >= 1, got {max_parallel}")
         if cpus_per_run <= 0:
             raise SweepError(f"cpus_per_run must be > 0, got {cpus_per_run}")
+        if address is not None:
+            check_reachable(address)
         self.address = address
         self.max_parallel = max_parallel
         self.cpus_per_run = cpus_per_run

@@ -154,3 +154,148 @@ def test_schema_checks_types_and_ranges(tmp_path: Path) -> None:
     os.symlink(p, tmp_path / "link.json")
     with pytest.raises(RunError, match="symbolic link"):
         read_json(tmp_path / "link.json")
+
+
+# ------------------------------------------------------------ item 2: a changed sweep
+def _sweep(tmp_path: Path, fixed: str = "{baseline.batch_size: 64}") -> Path:
+    from test_sweep import base
+
+    (tmp_path / "base.yaml").write_text(base("s_random", "random"), encoding="utf-8")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(
+        f"out: {tmp_path / 'out'}\nseeds: 1\ngroups:\n  - config: base.yaml\n"
+        f"    grid: {{env.beta: [0.8, 0.9]}}\n    set: {fixed}\n",
+        encoding="utf-8",
+    )
+    return sweep
+
+
+def test_a_changed_sweep_refuses_its_stale_runs_and_reruns_them_when_asked(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    sweep = _sweep(tmp_path)
+    assert main(["sweep", str(sweep), "--max-parallel", "1", "--no-compare"]) == 0
+    capsys.readouterr()
+    runs = sorted((tmp_path / "out" / "s_random").glob("*/seed_0"))
+    before = {r: (r / "evaluation.json").read_bytes() for r in runs}
+    _sweep(tmp_path, "{baseline.batch_size: 32}")  # the user edits the sweep's `set`
+    assert main(["sweep", str(sweep), "--max-parallel", "1", "--no-compare"]) == 2
+    one_line_error(capsys, "was made with another config", "--rerun-changed", "(and 1 more)")
+    assert {r: (r / "evaluation.json").read_bytes() for r in runs} == before  # untouched
+    argv = ["sweep", str(sweep), "--max-parallel", "1", "--rerun-changed"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert out.count("made with another config (--rerun-changed)") == 2
+    assert "finished 2/2, running 0, left 0" in out
+    for r in runs:
+        assert read_evaluation(r)["config"]["baseline"]["batch_size"] == 32
+    table = (tmp_path / "out" / "compare" / "compare.md").read_text(encoding="utf-8")
+    assert "config hash" in table
+    recorded = json.loads((tmp_path / "out" / "sweep.json").read_text(encoding="utf-8"))
+    csv_rows = (tmp_path / "out" / "compare" / "runs.csv").read_text(encoding="utf-8")
+    assert all(r["config_hash"] in csv_rows for r in recorded["runs"])
+
+
+def test_progress_line_counts_and_extrapolates() -> None:
+    from agents.sweep import progress_line
+
+    assert progress_line(3, 2, 5, 60.0, 3) == "finished 3/10, running 2, left 5, ETA 2 min"
+    assert progress_line(3, 0, 0, 60.0, 3) == "finished 3/3, running 0, left 0"
+    assert progress_line(1, 1, 0, 0.0, 0) == "finished 1/2, running 1, left 0"  # no rate yet
+
+
+@pytest.mark.parametrize(
+    ("grid", "needle"),
+    [
+        ("{1: [0.8]}", "got the int 1"),
+        ("{env.beta: [" + ", ".join(["0.8"] * 200) + "], env.n_legs: ["
+         + ", ".join(["4"] * 100) + "]}", "20,000 runs"),
+    ],
+)  # fmt: skip
+def test_sweep_grid_keys_and_size_are_checked_at_once(
+    tmp_path: Path, grid: str, needle: str
+) -> None:
+    from agents.sweep import SweepError, load_sweep
+
+    sweep = _sweep(tmp_path)
+    sweep.write_text(
+        f"out: {tmp_path / 'out'}\ngroups:\n  - config: base.yaml\n    grid: {grid}\n",
+        encoding="utf-8",
+    )
+    with pytest.raises(SweepError, match=needle):
+        load_sweep(sweep)
+
+
+def test_a_sweep_out_that_is_a_file_is_refused(tmp_path: Path) -> None:
+    from agents.sweep import SweepError, load_sweep
+
+    sweep = _sweep(tmp_path)
+    (tmp_path / "out").write_text("a file", encoding="utf-8")
+    with pytest.raises(SweepError, match="which is a file"):
+        load_sweep(sweep)
+
+
+def test_an_unreachable_ray_address_fails_at_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("ray")
+    sweep = _sweep(tmp_path)
+    argv = ["sweep", str(sweep), "--backend", "ray", "--address", "127.0.0.1:1"]
+    assert main(argv) == 2
+    one_line_error(capsys, "127.0.0.1:1", "no Ray cluster answers")
+    assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------ compare: guarded readers
+def _finished_oracle(tmp_path: Path) -> Path:
+    cfg = write(tmp_path, tiny_yaml({"algo": "oracle"}), "oracle.yaml")
+    run = tmp_path / "runs" / "o"
+    assert main(["baseline", "oracle", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0
+    return run
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "needle"),
+    [
+        ("config.yaml", "name: bomb\nenv:\n  kwargs:\n    a: &a [x, x]\n    b: [*a, *a]\n",
+         "aliases"),
+        ("evaluation.json", "[1]", "must be a JSON object"),
+        ("evaluation.json", '{"success": true}', "'ratio_min' is missing"),
+        ("progress.csv", "env_steps,wall_time,ratio_min\nx,y,z\n", "column 'env_steps'"),
+        ("progress.csv", "\x00\x01garbage\n\n", "column 'env_steps'"),
+    ],
+)  # fmt: skip
+def test_compare_of_an_edited_run_is_one_line_naming_the_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str, text: str, needle: str
+) -> None:
+    run = _finished_oracle(tmp_path)
+    capsys.readouterr()
+    (run / name).write_text(text, encoding="utf-8")
+    assert main(["compare", str(tmp_path / "runs"), "--out", str(tmp_path / "cmp")]) == 2
+    one_line_error(capsys, name, needle)
+
+
+def test_compare_writes_its_outputs_as_one_set(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import agents.compare as compare
+
+    _finished_oracle(tmp_path)
+    out = tmp_path / "cmp"
+    compare.compare_runs([tmp_path / "runs"], out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert set(compare.FIGURES) <= set(before)
+
+    def killed(*args: object) -> None:
+        raise KeyboardInterrupt  # a kill while the second figure is drawn
+
+    monkeypatch.setattr(compare, "plot_learning_curves", killed)
+    (tmp_path / "runs" / "o" / "evaluation.json").write_text(
+        (tmp_path / "runs" / "o" / "evaluation.json")
+        .read_text(encoding="utf-8")
+        .replace('"wall_time": ', '"wall_time": 1'),
+        encoding="utf-8",
+    )
+    with pytest.raises(KeyboardInterrupt):
+        compare.compare_runs([tmp_path / "runs"], out)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # the old set, whole

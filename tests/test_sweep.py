@@ -155,9 +155,12 @@ def test_run_one_refuses_a_folder_with_another_config(tmp_path: Path) -> None:
     from agents.config import dump_config, load_config
 
     dump_config(load_config(spec.config, other.override_dict()), Path(spec.run_dir) / "config.yaml")
+    (Path(spec.run_dir) / "best_action.json").write_text("{}")  # a result: never overwritten
     res = run_one(spec)
     assert isinstance(res, RunResult) and res.status == "failed"
     assert "another config" in res.error
+    (Path(spec.run_dir) / "best_action.json").unlink()  # only a failed start: replaced
+    assert run_one(spec).status == "done"
 
 
 def test_sweep_cli_dry_run_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -10,11 +10,13 @@ to see the traceback of an unexpected error.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import errno
 import importlib
 import os
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import Any, NoReturn, TextIO
 
 __all__ = ["CommandError", "build_parser", "main"]
 
@@ -60,17 +62,81 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _GuardedStdout:
+    """``sys.stdout`` while a command runs: when the reader goes away (``| head -1``, a
+    closed stream, a full disk) the printing stops, not the work, so a sweep or a demo
+    still finishes and writes its files; ``main`` then exits non-zero (141, as a shell
+    reports a SIGPIPE, or 1 for another write error) with one line on stderr."""
+
+    def __init__(self, inner: TextIO | None) -> None:
+        self._inner = inner
+        self.failure: OSError | None = (
+            None if inner is not None else BrokenPipeError(errno.EPIPE, "standard output is closed")
+        )
+
+    def _lost(self, exc: OSError) -> None:
+        self.failure = exc
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            # later writes (and the interpreter's last flush) go nowhere, quietly
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._inner.fileno())  # type: ignore[union-attr]
+            os.close(devnull)
+
+    def write(self, text: str) -> int:
+        """Write ``text`` unless the output was lost."""
+        if self.failure is None and self._inner is not None:
+            try:
+                return self._inner.write(text)
+            except OSError as exc:
+                self._lost(exc)
+            except ValueError:  # the stream was closed under us
+                self._lost(BrokenPipeError(errno.EPIPE, "standard output is closed"))
+        return len(text)
+
+    def flush(self) -> None:
+        """Flush unless the output was lost."""
+        if self.failure is None and self._inner is not None:
+            try:
+                self._inner.flush()
+            except OSError as exc:
+                self._lost(exc)
+            except ValueError:
+                self._lost(BrokenPipeError(errno.EPIPE, "standard output is closed"))
+
+    def isatty(self) -> bool:
+        """Whether the output is a terminal (never once it was lost)."""
+        return self.failure is None and self._inner is not None and self._inner.isatty()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._inner, name)
+
+
+def _stdout_status(command: str, out: _GuardedStdout, status: int) -> int:
+    out.flush()
+    if out.failure is None:
+        return status
+    why = out.failure.strerror or str(out.failure)
+    with contextlib.suppress(OSError, ValueError):
+        print(
+            f"creep {command}: error: output lost ({why}); the command ran to its end",
+            file=sys.stderr,
+        )
+    code = 141 if isinstance(out.failure, BrokenPipeError) else 1
+    return code if status == 0 else status
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``creep``; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    saved = sys.stdout
+    out = _GuardedStdout(saved)
+    sys.stdout = out
     try:
         status: int = args.handler(args)
     except KeyboardInterrupt:
         print("creep: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:
-        return 0
     except Exception as exc:
         if os.environ.get("CREEP_TRACEBACK"):
             raise
@@ -78,4 +144,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         kind = "" if isinstance(exc, CommandError | ValueError | OSError) else "internal error: "
         print(f"creep {args.command}: error: {kind}{message}", file=sys.stderr)
         return 2
-    return status
+    finally:
+        sys.stdout = saved
+    return _stdout_status(args.command, out, status)

@@ -37,13 +37,24 @@ def _read_text(source: str) -> tuple[str, str]:
     where = "stdin" if source == "-" else source
     try:
         if source == "-":
-            return sys.stdin.buffer.read().decode("utf-8"), where
-        with open(source, encoding="utf-8") as fh:
-            return fh.read(), where
+            if sys.stdin is None:
+                raise GaitError("stdin is closed: give a file, or pipe the JSON into `-`")
+            raw = sys.stdin.buffer.read(MAX_INPUT_BYTES + 1)
+        else:
+            with open(source, "rb") as fh:
+                raw = fh.read(MAX_INPUT_BYTES + 1)
     except OSError as exc:
-        raise GaitError(f"cannot read {source}: {exc.strerror}") from None
+        raise GaitError(f"cannot read {where}: {exc.strerror}") from None
+    if len(raw) > MAX_INPUT_BYTES:
+        raise GaitError(f"{where}: larger than {MAX_INPUT_BYTES:,} bytes; not a gait or geometry")
+    try:
+        return raw.decode("utf-8"), where
     except UnicodeDecodeError as exc:
         raise GaitError(f"{where}: not UTF-8 text (byte {exc.start})") from None
+
+
+MAX_INPUT_BYTES = 1_000_000
+"""Largest gait or geometry JSON read (a file, or stdin for ``-``)."""
 
 
 def read_gait(source: str) -> GaitFormula:

@@ -7,7 +7,10 @@ import signal
 from types import FrameType
 from typing import Any
 
-__all__ = ["register"]
+__all__ = ["MAX_PARALLEL", "register"]
+
+MAX_PARALLEL = 1024
+"""Largest ``--max-parallel`` (worker processes or Ray CPUs)."""
 
 
 def _interrupt(signum: int, frame: FrameType | None) -> None:
@@ -29,9 +32,15 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             print(" ".join(s.argv()))
         print(f"{len(specs)} runs")
         return 0
+    if args.max_parallel is not None and not 1 <= args.max_parallel <= MAX_PARALLEL:
+        raise ValueError(
+            f"--max-parallel must be >= 1 and at most {MAX_PARALLEL}, got {args.max_parallel}"
+        )
     executor = make_executor(args.backend, args.max_parallel, args.address)
     signal.signal(signal.SIGTERM, _interrupt)  # unwind: the pool kills its workers
-    results = run_sweep(args.sweep, executor, compare=not args.no_compare)
+    results = run_sweep(
+        args.sweep, executor, compare=not args.no_compare, rerun_changed=args.rerun_changed
+    )
     failed = [r for r in results if r.status == "failed"]
     if failed:
         raise ValueError(
@@ -59,8 +68,17 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--address", default=None, help="--backend ray: cluster address (or auto)")
     p.add_argument(
-        "--max-parallel", type=int, default=None, help="worker processes (default: cores)"
+        "--max-parallel",
+        type=int,
+        default=None,
+        help=f"worker processes, 1-{MAX_PARALLEL} (default: cores)",
     )
     p.add_argument("--no-compare", action="store_true", help="skip creep compare at the end")
+    p.add_argument(
+        "--rerun-changed",
+        action="store_true",
+        help="remove and run again the runs whose folder was made with another config "
+        "(an edited sweep file or config); without it such a sweep is refused",
+    )
     p.add_argument("--dry-run", action="store_true", help="list the runs' commands and stop")
     p.set_defaults(handler=_cmd_sweep)
