@@ -503,9 +503,21 @@ def recorded_config(run_dir: str | Path) -> dict[str, Any] | None:
     if not cfg_path.exists():
         return None
     try:
-        return config_to_dict(config_from_dict(read_yaml(cfg_path), str(cfg_path)))
+        data = read_yaml(cfg_path)
+        missing = [k for k in RECORDED_KEYS if not isinstance(data, Mapping) or k not in data]
+        if missing:
+            raise ConfigError(
+                f"{cfg_path}: key '{missing[0]}' is missing: not the resolved config a run "
+                "writes (an emptied or edited file)"
+            )
+        return config_to_dict(config_from_dict(data, str(cfg_path)))
     except ConfigError as exc:
         raise RunError(str(exc)) from None
+
+
+RECORDED_KEYS = ("name", "algo", "seed", "total_steps", "env")
+"""Keys every run's ``config.yaml`` holds (it is the resolved config): a file without
+them was emptied or hand-written, and is refused rather than read as the defaults."""
 
 
 def config_hash(config: Mapping[str, Any]) -> str:

@@ -299,3 +299,61 @@ def test_compare_writes_its_outputs_as_one_set(
     with pytest.raises(KeyboardInterrupt):
         compare.compare_runs([tmp_path / "runs"], out)
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # the old set, whole
+
+
+# ------------------------------------------------------------ item 3, 9: nothing lost
+def test_demo_with_a_typo_keeps_the_previous_demo(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "demo"
+    out.mkdir()
+    (out / ".creep-demo").write_text("written by creep demo\n", encoding="utf-8")
+    (out / "ppo").mkdir()
+    (out / "ppo" / "evaluation.json").write_text("{}", encoding="utf-8")
+    for bad in (
+        ["--config", str(tmp_path / "defualt.yaml")],
+        ["--config", str(write(tmp_path, tiny_yaml({"env.beta": 0.5})))],
+    ):
+        assert main(["demo", "--out", str(out), *bad]) == 2
+        one_line_error(capsys)
+        assert (out / "ppo" / "evaluation.json").read_text(encoding="utf-8") == "{}"
+
+
+@pytest.mark.parametrize("text", ["", "name: default\n"])
+def test_an_emptied_run_config_is_refused_by_evaluate_and_resume(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str
+) -> None:
+    run = _finished_oracle(tmp_path)
+    capsys.readouterr()
+    (run / "config.yaml").write_text(text, encoding="utf-8")
+    assert main(["evaluate", str(run), "--no-figure"]) == 2
+    one_line_error(capsys, "config.yaml", "is missing")
+    assert main(["train", "--resume", str(run), "--quiet"]) == 2
+    one_line_error(capsys, "config.yaml", "is missing")
+
+
+@pytest.mark.parametrize("text", ["", '{"reward": 1}', "[1, 2"])
+def test_evaluate_of_a_torn_best_action_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str
+) -> None:
+    cfg = write(tmp_path, tiny_yaml({"algo": "random", "total_steps": 64}), "random.yaml")
+    run = tmp_path / "r"
+    assert main(["baseline", "random", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0
+    capsys.readouterr()
+    (run / "best_action.json").write_text(text, encoding="utf-8")
+    assert main(["evaluate", str(run), "--no-figure"]) == 2
+    one_line_error(capsys, "best_action.json", "cannot be loaded")
+
+
+def test_evaluate_writes_its_outputs_as_one_set(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    run = _finished_oracle(tmp_path)
+    assert main(["evaluate", str(run)]) == 0
+    assert sorted(p.name for p in (run / "evaluate").iterdir()) == [
+        "evaluate.json",
+        "evaluate.md",
+        "gait.png",
+    ]
+    assert main(["evaluate", str(run), "--no-figure"]) == 0  # no stale figure beside it
+    assert sorted(p.name for p in (run / "evaluate").iterdir()) == ["evaluate.json", "evaluate.md"]

@@ -87,9 +87,36 @@ def _print_evaluation(ev: dict[str, Any], run_dir: Path) -> None:
     print(f"run folder: {run_dir}")
 
 
+def _recorded(run: Path, flag: str = "") -> Any:
+    """The config a run folder was made with (complete, checked: ``recorded_config``)."""
+    from agents.config import config_from_dict
+    from agents.runs import recorded_config
+
+    data = recorded_config(run)
+    if data is None:
+        raise AgentsCommandError(f"{flag}{run}: no config.yaml there (not a run folder)")
+    return config_from_dict(data, str(run / "config.yaml"))
+
+
+def _loaded_source(run: Path, cfg: Any, load: Any) -> Any:
+    """``load(run, cfg)`` (``agents.evaluate.load_source``), with a torn or edited
+    ``model.zip`` / ``best_action.json`` as one line naming the file."""
+    from agents.config import RL_ALGOS
+
+    name = "model.zip" if cfg.algo in RL_ALGOS else "best_action.json"
+    try:
+        return load(run, cfg)
+    except ValueError as exc:
+        if f"no {name}" in str(exc):
+            raise
+        why = " ".join(str(exc).split())[:120]
+    except Exception as exc:  # torch's and zipfile's many error types for a torn file
+        why = " ".join(str(exc).split())[:120] or type(exc).__name__
+    raise AgentsCommandError(f"{run / name}: cannot be loaded (torn or edited?): {why}")
+
+
 def _cmd_train(args: argparse.Namespace) -> int:
     _need_train_extra()
-    from agents.config import config_from_dict, read_yaml
     from agents.train import train
 
     if args.resume is not None:
@@ -99,10 +126,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
                 "--set and --out"
             )
         run = Path(args.resume)
-        cfg_path = run / "config.yaml"
-        if not cfg_path.exists():
-            raise AgentsCommandError(f"--resume {run}: no config.yaml there (not a run folder)")
-        cfg = config_from_dict(read_yaml(cfg_path), str(cfg_path))
+        cfg = _recorded(run, "--resume ")
         ev = train(cfg, run, argv=_argv(args), resume=True, quiet=args.quiet)
     else:
         if not args.config:
@@ -135,7 +159,6 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     _need_train_extra()
     import json
 
-    from agents.config import config_from_dict, read_yaml
     from agents.evaluate import (
         evaluate_points,
         load_source,
@@ -144,29 +167,30 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         plot_gaits,
         summary_of,
     )
-    from agents.runs import atomic_write_json, atomic_write_text
+    from agents.runs import OutputSet
 
     run = Path(args.run_dir)
-    cfg_path = run / "config.yaml"
-    if not cfg_path.exists():
-        raise AgentsCommandError(f"{run}: no config.yaml (not a run folder)")
-    cfg = config_from_dict(read_yaml(cfg_path), str(cfg_path))
+    cfg = _recorded(run)
     if cfg.walking:
         return _evaluate_walk(args, run, cfg)
     betas = args.beta if args.beta else cfg.eval_betas()
     for b in betas:
         if not 0.75 < b < 1.0:
             raise AgentsCommandError(f"--beta {b}: must be in (0.75, 1) (creeping gaits)")
-    source = load_source(run, cfg)
+    source = _loaded_source(run, cfg, load_source)
     task = make_task(cfg)
     points = evaluate_points(source, task, betas, cfg.eval.success_fraction)
     out = Path(args.out) if args.out else run / "evaluate"
-    out.mkdir(parents=True, exist_ok=True)
     data = {"run_dir": str(run), **summary_of(points), "points": points}
-    atomic_write_json(out / "evaluate.json", data)
-    atomic_write_text(out / "evaluate.md", markdown_points(points))
-    if not args.no_figure:
-        plot_gaits(task, points, out / "gait.png")
+    outputs = OutputSet(out, stale=["gait.png"])  # one set: never new tables, old figure
+    try:
+        outputs.json("evaluate.json", data)
+        outputs.text("evaluate.md", markdown_points(points))
+        if not args.no_figure:
+            plot_gaits(task, points, outputs.path("gait.png"))
+        outputs.commit()
+    finally:
+        outputs.discard()
     if args.json:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
@@ -209,23 +233,25 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     _need_train_extra()
     from agents.baselines import run_baseline
     from agents.compare import compare_runs, markdown_table
-    from agents.config import load_config
+    from agents.config import check_runnable, load_config
     from agents.train import train
 
     out = Path(args.out)
+    if out.exists() and not (out / _DEMO_MARKER).exists():
+        raise AgentsCommandError(
+            f"--out {out} exists and is not a demo folder; choose another --out"
+        )
+    # everything that can be checked is, before the previous demo is removed
+    cfg = load_config(args.config, {"seed": args.seed})
+    oracle = load_config(args.config, {"seed": args.seed, "algo": "oracle"})
+    check_runnable(cfg, args.config)
     if out.exists():
-        if not (out / _DEMO_MARKER).exists():
-            raise AgentsCommandError(
-                f"--out {out} exists and is not a demo folder; choose another --out"
-            )
         shutil.rmtree(out)
     out.mkdir(parents=True)
     (out / _DEMO_MARKER).write_text("written by creep demo; removed by the next demo\n")
-    cfg = load_config(args.config, {"seed": args.seed})
     print(f"demo: training {args.config} (seed {cfg.seed}, {cfg.total_steps:,} env steps)")
     ev = train(cfg, out / "ppo", argv=_argv(args), quiet=args.quiet)
     _print_evaluation(ev, out / "ppo")
-    oracle = load_config(args.config, {"seed": args.seed, "algo": "oracle"})
     run_baseline(oracle, out / "oracle", argv=_argv(args), quiet=True)
     summaries = compare_runs([out / "ppo", out / "oracle"], out / "compare")
     print()
