@@ -49,9 +49,9 @@ def test_replay_eq78_at_the_longest_stroke(
     ("extra", "message"),
     [
         (["--cycles", "x"], "not an integer"),
-        (["--cycles", "0"], ">= 1"),
+        (["--cycles", "0"], "--cycles 0 is outside [1, 5,000]"),
         (["--stride", "5"], "does not fit"),
-        (["--stride", "nan"], "finite"),
+        (["--stride", "nan"], "--stride nan is outside"),
     ],
 )
 def test_replay_bad_input_is_one_line_exit_2(

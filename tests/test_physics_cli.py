@@ -97,10 +97,10 @@ def test_walk_text_and_render_gif(tmp_path: Path, capsys: pytest.CaptureFixture[
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["probe", "{gait}", "--t", "nan"], "not finite"),
+        (["probe", "{gait}", "--t", "nan"], "--t nan is outside [0, 1]"),
         (["probe", "{gait}", "--t", "0.1", "--hold", "0"], "--hold"),
         (["walk", "{gait}", "--cycles", "-1"], "--cycles"),
-        (["walk", "{gait}", "--stride", "0"], "stride_m"),
+        (["walk", "{gait}", "--stride", "0"], "--stride 0 is outside"),
         (["render", "{gait}", "--out", "{tmp}/x.avi"], ".mp4 or a .gif"),
         (["probe", "{missing}", "--t", "0.1"], "cannot read"),
         (["probe", "{hexapod}", "--t", "0.1", "--geometry", "{geometry}"], "legs"),

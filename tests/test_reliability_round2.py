@@ -357,3 +357,131 @@ def test_evaluate_writes_its_outputs_as_one_set(
     ]
     assert main(["evaluate", str(run), "--no-figure"]) == 0  # no stale figure beside it
     assert sorted(p.name for p in (run / "evaluate").iterdir()) == ["evaluate.json", "evaluate.md"]
+
+
+# ------------------------------------------------------------ item 7-9: numeric flags
+def _gait_file(tmp_path: Path, beta: float) -> str:
+    from creep_env.paper import eq78_gait
+
+    p = tmp_path / f"crawl_{beta}.json"
+    p.write_text(eq78_gait(beta).to_json(), encoding="utf-8")
+    return str(p)
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--cycles", "1e12"], "--cycles 1e+12 is outside [0.01, 1000]"),
+        (["--cycles", "1e-300"], "--cycles 1e-300 is outside"),
+        (["--period", "1e12"], "--period 1e+12 is outside"),
+        (["--period", "1e-300"], "--period 1e-300 is outside"),
+        (["--stride", "1e300"], "--stride 1e+300 is outside"),
+        (["--video", "x.gif", "--fps", "1e9"], "--fps 1e+09 is outside"),
+        (["--video", "x.gif", "--speed", "1e-9"], "--speed 1e-09 is outside"),
+        (["--video", "x.gif", "--width", "0"], "--width 0 is outside"),
+        (["--video", "/nonexistent/x.gif"], "does not exist"),
+        (["--video", "DIR/"], "must be a .mp4 or a .gif"),
+        (["--video", "x.gif", "--cycles", "100", "--speed", "0.1"], "100,000 frames"),
+        (["--cycles", "1000", "--period", "3600"], "MAX_SIM_STEPS"),
+        (["--robot", "ant", "--geometry", "g.json"], "--geometry is for the ideal machine"),
+        (["--robot", "ant", "--stride", "1e300"], "--stride 1e+300 is outside"),
+    ],
+)
+def test_walk_flags_have_ranges_checked_before_any_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str], needle: str
+) -> None:
+    pytest.importorskip("mujoco")
+    argv = [str(tmp_path) + "/" if a == "DIR/" else a for a in argv]
+    assert main(["walk", _gait_file(tmp_path, 0.9), *argv]) == 2
+    one_line_error(capsys, needle)
+    assert not list(tmp_path.glob("*.gif"))
+
+
+@pytest.mark.parametrize("beta", [0.99999, 0.9999999999])
+def test_walk_near_beta_one_is_refused_with_its_step_count(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], beta: float
+) -> None:
+    pytest.importorskip("mujoco")
+    assert main(["walk", _gait_file(tmp_path, beta)]) == 2
+    one_line_error(capsys, "MAX_SIM_STEPS", f"duty factor {beta:.12g}")
+
+
+@pytest.mark.parametrize("t", ["1e300", "-0.5", "nan"])
+def test_probe_time_outside_one_cycle_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], t: str
+) -> None:
+    pytest.importorskip("mujoco")
+    assert main(["probe", _gait_file(tmp_path, 0.9), "--t", t]) == 2
+    one_line_error(capsys, "--t", "outside [0, 1]")
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--cycles", "1000000"], "outside [1, 5,000]"),
+        (["--cycles", "1000000000"], "outside [1, 5,000]"),
+        (["--stride", "1e300"], "--stride 1e+300 is outside"),
+    ],
+)
+def test_replay_flags_are_bounded(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str], needle: str
+) -> None:
+    assert main(["replay", _gait_file(tmp_path, 0.9), *argv]) == 2
+    one_line_error(capsys, needle)
+
+
+def test_replay_near_beta_one_is_refused_not_allocated(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["replay", _gait_file(tmp_path, 0.9999999999), "--cycles", "3"]) == 2
+    one_line_error(capsys, "MAX_REPLAY_EVENTS")
+
+
+def test_geometry_nested_deeply_or_not_utf8_names_the_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("mujoco")
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 10_000 + "]" * 10_000, encoding="utf-8")
+    bad = tmp_path / "latin.json"
+    bad.write_bytes(b'{"hip_x": "\xff"}')
+    for geo, needle in ((deep, "nested too deeply"), (bad, "not UTF-8")):
+        assert main(["probe", _gait_file(tmp_path, 0.9), "--t", "0.5", "--geometry", str(geo)]) == 2
+        one_line_error(capsys, str(geo), needle)
+
+
+def test_a_video_is_renamed_into_place_only_when_complete(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("imageio")
+    pytest.importorskip("mujoco")
+    import numpy as np
+
+    from creep_env.physics import render
+
+    frames = [np.zeros((16, 16, 3), dtype=np.uint8)] * 3
+    out = tmp_path / "v.gif"
+    render.write_video(frames, out, 10.0)
+    good = out.read_bytes()
+
+    def torn(frames: object, path: Path, suffix: str, fps: float) -> None:
+        path.write_bytes(b"GIF8")  # half a file, then the kill
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(render, "_encode", torn)
+    with pytest.raises(KeyboardInterrupt):
+        render.write_video(frames, out, 10.0)
+    assert out.read_bytes() == good
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["v.gif"]  # no temporary left
+
+
+# ------------------------------------------------------------ item 10: closed streams
+def test_closed_stdin_and_stdout_are_one_line_and_non_zero(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr("sys.stdin", None)
+    assert main(["margin", "-"]) == 2
+    one_line_error(capsys, "stdin is closed")
+    monkeypatch.setattr("sys.stdout", None)
+    assert main(["table"]) == 141
+    one_line_error(capsys, "output lost", "standard output is closed")

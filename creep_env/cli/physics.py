@@ -13,7 +13,78 @@ from typing import Any
 from creep_env.cli.core import json_number, read_gait
 from creep_env.gait import GaitError, GaitFormula
 
-__all__ = ["register"]
+__all__ = ["LIMITS", "MAX_SIM_STEPS", "MAX_VIDEO_BYTES", "MAX_VIDEO_FRAMES", "register"]
+
+LIMITS: dict[str, tuple[float, float]] = {
+    "--cycles": (0.01, 1000.0),
+    "--period": (0.1, 3600.0),
+    "--stride": (0.01, 10.0),
+    "--fps": (1.0, 120.0),
+    "--speed": (0.01, 100.0),
+    "--width": (16, 1280),
+    "--height": (16, 960),
+    "--t": (0.0, 1.0),
+}
+"""The range of every numeric flag of ``probe``, ``walk`` and ``render`` (inclusive),
+checked before any work; ``--hold`` is (0, 60] s (``probe``). The frame is at most
+MuJoCo's offscreen buffer of the models (1280 x 960)."""
+
+MAX_SIM_STEPS = 1_000_000
+"""Most MuJoCo steps one ``walk`` or ``render`` may take (~1 min on one core): the step
+is the smaller of 2 ms and a fiftieth of the shortest swing, (1 - beta) x period / 50,
+so a duty factor near 1 takes many steps per cycle."""
+
+MAX_VIDEO_FRAMES = 3000
+"""Most frames one video may hold (2 min at 25 fps)."""
+
+MAX_VIDEO_BYTES = 2_000_000_000
+"""Most bytes of frames held in memory before the video is encoded."""
+
+
+def _ranged(name: str, value: float) -> float:
+    """``value`` if it lies in ``LIMITS[name]``; else one line naming the range."""
+    lo, hi = LIMITS[name]
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise GaitError(f"{name} {value:g} is outside [{lo:g}, {hi:g}]")
+    return value
+
+
+def _sim_steps(gait: GaitFormula, cycles: float, period_s: float, timestep_s: float) -> int:
+    """MuJoCo steps of a walk (``creep_env.physics.walk``'s time step rule)."""
+    from creep_env.physics.walk import SETTLE_S, SWING_STEPS
+
+    swings = [(1.0 - b) * period_s for b in gait.beta if b < 1.0]
+    dt = min([timestep_s, *(sw / SWING_STEPS for sw in swings)])
+    return math.ceil((cycles * period_s + SETTLE_S) / dt)
+
+
+def _check_budget(args: argparse.Namespace, gait: GaitFormula, cycles: float, period: float,
+                  video: str | None, timestep_s: float = 0.002) -> None:  # fmt: skip
+    """Refuse, before any work, a walk or video beyond ``MAX_SIM_STEPS``,
+    ``MAX_VIDEO_FRAMES`` or ``MAX_VIDEO_BYTES``, saying what to change."""
+    steps = _sim_steps(gait, cycles, period, timestep_s)
+    if steps > MAX_SIM_STEPS:
+        raise GaitError(
+            f"{cycles:g} cycles of {period:g} s at duty factor {max(gait.beta):.12g} take "
+            f"{steps:,} simulation steps, more than {MAX_SIM_STEPS:,} (MAX_SIM_STEPS): give "
+            "fewer --cycles, a shorter --period or a duty factor further from 1"
+        )
+    if video is None:
+        return
+    fps = _ranged("--fps", args.fps)
+    speed = _ranged("--speed", args.speed)
+    width = int(_ranged("--width", args.width))
+    height = int(_ranged("--height", args.height))
+    frames = math.ceil(cycles * period / speed * fps)
+    if frames > MAX_VIDEO_FRAMES or frames * width * height * 3 > MAX_VIDEO_BYTES:
+        raise GaitError(
+            f"the video would hold {frames:,} frames of {width} x {height}, more than "
+            f"{MAX_VIDEO_FRAMES:,} frames or {MAX_VIDEO_BYTES / 1e9:g} GB: give fewer "
+            "--cycles, a lower --fps or a higher --speed"
+        )
+    from creep_env.physics.render import check_video_path
+
+    check_video_path(video)
 
 
 def _spec(args: argparse.Namespace, gait: GaitFormula) -> Any:
@@ -28,16 +99,13 @@ def _spec(args: argparse.Namespace, gait: GaitFormula) -> Any:
             )
         geometry = LegGeometry.default(gait.n_legs)
     else:
-        try:
-            with open(args.geometry, encoding="utf-8") as fh:
-                geometry = LegGeometry.from_dict(json.load(fh))
-        except OSError as exc:
-            raise GaitError(f"cannot read {args.geometry}: {exc.strerror}") from None
-        except (json.JSONDecodeError, KeyError, TypeError) as exc:
-            raise GaitError(f"{args.geometry}: not a LegGeometry JSON ({exc})") from None
+        from creep_env.cli.core import read_geometry
+
+        geometry = read_geometry(args.geometry)  # guarded: size, UTF-8, depth, types
         if geometry.n_legs != gait.n_legs:
             raise GaitError(f"the geometry has {geometry.n_legs} legs, the gait {gait.n_legs}")
-    return MachineSpec(geometry, stride_m=0.4 if args.stride is None else args.stride)
+    stride = 0.4 if args.stride is None else _ranged("--stride", args.stride)
+    return MachineSpec(geometry, stride_m=stride)
 
 
 def _positive(name: str, value: float) -> float:
@@ -50,8 +118,7 @@ def _cmd_probe(args: argparse.Namespace) -> int:
     from creep_env.physics.probe import LOAD_S, probe
 
     gait = read_gait(args.file)
-    if not math.isfinite(args.t):
-        raise GaitError(f"--t {args.t} is not finite")
+    _ranged("--t", args.t)  # one cycle; t = 1 is t = 0 of the next
     hold = None if args.hold is None else _positive("--hold", args.hold)
     res = probe(gait, args.t, _spec(args, gait), hold_s=hold)
     if args.json:
@@ -114,8 +181,9 @@ def _walk_dict(res: Any, video: str | None) -> dict[str, Any]:
 def _run_walk(args: argparse.Namespace, video: str | None) -> int:
     gait = read_gait(args.file)
     spec = _spec(args, gait)
-    cycles = _positive("--cycles", args.cycles)
-    period = _positive("--period", 4.0 if args.period is None else args.period)
+    cycles = _ranged("--cycles", args.cycles)
+    period = _ranged("--period", 4.0 if args.period is None else args.period)
+    _check_budget(args, gait, cycles, period, video, spec.timestep_s)
     if video is None:
         from creep_env.physics.walk import walk
 
@@ -146,9 +214,12 @@ def _run_robot(args: argparse.Namespace) -> int:
     from creep_env.physics.robots import ROBOT_PERIOD_S, record_robot_walk, walk_robot
 
     gait = read_gait(args.file)
-    cycles = _positive("--cycles", args.cycles)
-    period = ROBOT_PERIOD_S if args.period is None else _positive("--period", args.period)
-    stride = _positive("--stride", 0.3 if args.stride is None else args.stride)
+    if args.geometry is not None:
+        raise GaitError("--geometry is for the ideal machine; --robot ant has its own legs")
+    cycles = _ranged("--cycles", args.cycles)
+    period = ROBOT_PERIOD_S if args.period is None else _ranged("--period", args.period)
+    stride = _ranged("--stride", 0.3 if args.stride is None else args.stride)
+    _check_budget(args, gait, cycles, period, args.video)
     if args.video is None:
         res = walk_robot(gait, args.robot, cycles, period_s=period, stride_m=stride)
         written = None

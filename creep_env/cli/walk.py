@@ -11,11 +11,22 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from typing import Any
 
 from creep_env.gait import GaitError
 
-__all__ = ["register"]
+__all__ = ["MAX_REPLAY_CYCLES", "MAX_REPLAY_EVENTS", "STRIDE_RANGE", "register"]
+
+MAX_REPLAY_CYCLES = 5000
+"""Most cycles of ``creep replay`` (about 4 env steps a cycle: ~5 s on one core)."""
+
+MAX_REPLAY_EVENTS = 10_000_000
+"""Most foot events a replay records (32 bytes each): a swing lasts 1 - beta of a cycle,
+so a duty factor near 1 means many events per cycle."""
+
+STRIDE_RANGE = (1e-3, 1e3)
+"""The range of ``--stride`` (env units)."""
 
 
 def _number(text: str, name: str, kind: type) -> Any:
@@ -33,9 +44,21 @@ def _cmd_replay(args: argparse.Namespace) -> int:
 
     gait = read_gait(args.file)
     cycles = _number(args.cycles, "--cycles", int)
-    if cycles < 1:
-        raise GaitError(f"--cycles {cycles} must be >= 1")
+    if not 1 <= cycles <= MAX_REPLAY_CYCLES:
+        raise GaitError(f"--cycles {cycles} is outside [1, {MAX_REPLAY_CYCLES:,}]")
     stride = _number(args.stride, "--stride", float)
+    if not (math.isfinite(stride) and STRIDE_RANGE[0] <= stride <= STRIDE_RANGE[1]):
+        raise GaitError(
+            f"--stride {stride:g} is outside [{STRIDE_RANGE[0]:g}, {STRIDE_RANGE[1]:g}]"
+        )
+    swing = 1.0 - max(gait.beta)
+    events = 2 * gait.n_legs * (cycles / swing + 2) if swing > 0 else math.inf
+    if events > MAX_REPLAY_EVENTS:
+        raise GaitError(
+            f"{cycles} cycles at duty factor {max(gait.beta):.12g} record {events:,.0f} foot "
+            f"events, more than {MAX_REPLAY_EVENTS:,} (MAX_REPLAY_EVENTS): give fewer "
+            "--cycles or a duty factor further from 1"
+        )
     res = replay_gait(gait, stride=stride, cycles=cycles)
     rep = res.to_dict()
     rep["stride"] = stride
@@ -68,7 +91,9 @@ def register(sub: Any) -> None:
         "return next to the formula's exact minimum longitudinal margin.",
     )
     p.add_argument("file", nargs="?", default="-", help="JSON file, or - for stdin (default)")
-    p.add_argument("--cycles", default="3", metavar="N", help="cycles to walk (default 3)")
+    p.add_argument(
+        "--cycles", default="3", metavar="N", help=f"cycles to walk, 1-{MAX_REPLAY_CYCLES} (3)"
+    )
     p.add_argument(
         "--stride",
         default="1",

@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -348,14 +349,29 @@ def _draw_inset(img: Any, machine: Machine, font: Any) -> None:
     img.paste(inset, (w - side - 6, h - side - 6), inset)
 
 
+def check_video_path(path: str | Path) -> Path:
+    """``path`` if a video can be written there: a .mp4 or .gif name (not a folder) in
+    an existing, writable folder; else ``GaitError`` (checked before the walk)."""
+    out = Path(path)
+    if out.suffix.lower() not in (".mp4", ".gif") or str(path).endswith(("/", "\\")):
+        raise GaitError(f"{path}: the video must be a .mp4 or a .gif file")
+    if out.is_dir():
+        raise GaitError(f"{out} is a folder; give a file name ending in .mp4 or .gif")
+    folder = out.parent
+    if not folder.is_dir():
+        raise GaitError(f"{out}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise GaitError(f"{out}: the folder {folder} is not writable")
+    return out
+
+
 def write_video(frames: Sequence[npt.NDArray[np.uint8]], path: str | Path, fps: float) -> Path:
     """Write ``frames`` to ``path``: an MP4 (H.264, via imageio-ffmpeg) or a GIF.
 
-    The format follows the suffix (``.mp4`` or ``.gif``); a bad suffix or frame rate
-    raises ``GaitError`` (a ``ValueError``), a failure to write ``RenderError``.
+    The format follows the suffix (``.mp4`` or ``.gif``); a bad suffix, folder or frame
+    rate raises ``GaitError`` (a ``ValueError``), a failure to write ``RenderError``. The
+    file is encoded under a temporary name beside it and renamed when complete.
     """
-    import imageio.v2 as iio
-
     out = Path(path)
     suffix = out.suffix.lower()
     if suffix not in (".mp4", ".gif"):
@@ -364,28 +380,43 @@ def write_video(frames: Sequence[npt.NDArray[np.uint8]], path: str | Path, fps: 
         raise GaitError(f"{out}: no frames to write")
     if not (math.isfinite(fps) and fps > 0.0):
         raise GaitError(f"fps = {fps} must be a positive number")
-    out.parent.mkdir(parents=True, exist_ok=True)
+    check_video_path(out)
+    # a temporary name in the same folder, renamed when complete: a kill while encoding
+    # leaves the previous video as it was
+    fd, name = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=f".part{suffix}", dir=out.parent)
+    os.close(fd)
+    tmp = Path(name)
     try:
-        if suffix == ".mp4":
-            with iio.get_writer(
-                out,
-                format="FFMPEG",
-                mode="I",
-                fps=fps,
-                codec="libx264",
-                quality=7,
-                macro_block_size=1,
-                ffmpeg_log_level="error",
-            ) as writer:
-                for frame in frames:
-                    writer.append_data(frame)  # type: ignore[attr-defined]
-        else:
-            with iio.get_writer(out, format="GIF", mode="I", duration=1000.0 / fps, loop=0) as w:
-                for frame in frames:
-                    w.append_data(frame)  # type: ignore[attr-defined]
+        _encode(frames, tmp, suffix, fps)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, out)
     except (OSError, RuntimeError, ValueError) as exc:
         raise RenderError(f"{out}: cannot write the video: {exc}") from exc
+    finally:
+        tmp.unlink(missing_ok=True)
     return out
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _encode(frames: Sequence[npt.NDArray[np.uint8]], out: Path, suffix: str, fps: float) -> None:
+    """Encode ``frames`` into ``out``: H.264 MP4 (imageio-ffmpeg) or GIF, by ``suffix``."""
+    import imageio.v2 as iio
+
+    if suffix == ".mp4":
+        writer = iio.get_writer(
+            out, format="FFMPEG", mode="I", fps=fps, codec="libx264", quality=7,
+            macro_block_size=1, ffmpeg_log_level="error",
+        )  # fmt: skip
+    else:
+        writer = iio.get_writer(out, format="GIF", mode="I", duration=1000.0 / fps, loop=0)
+    with writer:
+        for frame in frames:
+            writer.append_data(frame)
 
 
 VIDEO_FPS = 25.0
