@@ -66,6 +66,8 @@ __all__ = [
     "read_curve",
     "read_evaluation",
     "read_json",
+    "read_manifest_checked",
+    "read_selection",
     "recorded_config",
     "write_header",
 ]
@@ -221,6 +223,16 @@ def list_of(check: Check, min_len: int = 0) -> Check:
     return items
 
 
+def may_be_absent(check: Check) -> Check:
+    """``check`` for a key that older files may lack (``check_schema`` skips it then)."""
+
+    def maybe(v: Any) -> str | None:
+        return check(v)
+
+    maybe.absent_ok = True  # type: ignore[attr-defined]
+    return maybe
+
+
 def check_schema(data: Any, schema: Mapping[str, Check], where: str) -> None:
     """``RunError`` naming ``where`` and the first key that is missing or of the wrong
     type or range (``schema``: key -> check; keys not in it are not checked)."""
@@ -228,6 +240,8 @@ def check_schema(data: Any, schema: Mapping[str, Check], where: str) -> None:
         raise RunError(f"{where}: must be a JSON object, got a {type(data).__name__}")
     for key, check in schema.items():
         if key not in data:
+            if getattr(check, "absent_ok", False):
+                continue
             raise RunError(f"{where}: key '{key}' is missing (an edited or foreign file)")
         why = check(data[key])
         if why is not None:
@@ -348,6 +362,54 @@ class OutputSet:
         for tmp in self._staged.values():
             tmp.unlink(missing_ok=True)
         self._staged.clear()
+
+
+def _pair_or_null(v: Any) -> str | None:
+    ok = v is None or (
+        isinstance(v, list) and len(v) == 2 and INT_GE0(v[0]) is None and FLOAT_GE0(v[1]) is None
+    )
+    return None if ok else "null or [env steps, seconds]"
+
+
+MANIFEST_SCHEMA: dict[str, Check] = {
+    "env_steps": INT_GE0,
+    "wall_time": FLOAT_GE0,
+    "progress_rows": may_be_absent(optional(INT_GE0)),
+    "first_success": may_be_absent(_pair_or_null),
+    "files": may_be_absent(DICT),
+}
+"""A checkpoint manifest ``step_<N>.json`` (``agents.train.save_checkpoint``)."""
+
+
+def read_manifest_checked(path: str | Path) -> dict[str, Any]:
+    """A checkpoint manifest through the guarded reader: ``env_steps`` and
+    ``progress_rows`` integers >= 0, ``wall_time`` finite and >= 0 (a NaN or negative
+    one would make every resume fail at its next checkpoint), ``files`` mapping each part
+    to ``{"bytes": int, "sha256": str}``. ``RunError`` names the file and the key."""
+    meta: dict[str, Any] = read_json(path, MANIFEST_SCHEMA)
+    for name, digest in meta.get("files", {}).items():
+        check_schema(digest, {"bytes": INT_GE0, "sha256": STR}, f"{path}: files.{name}")
+    return meta
+
+
+def read_selection(path: str | Path, seeds: Sequence[int]) -> dict[str, Any]:
+    """A restarts run's ``selection.json`` through the guarded reader: ``kept_seed`` one
+    of ``seeds`` (the config's candidates), ``candidates`` one row per seed with its
+    stop step, seconds and margin. ``RunError`` names the file and the key."""
+    where = str(path)
+    data: dict[str, Any] = read_json(path, {"kept_seed": INT_GE0, "candidates": list_of(DICT, 1)})
+    if data["kept_seed"] not in seeds:
+        raise RunError(
+            f"{where}: key 'kept_seed' is {data['kept_seed']}, not one of the config's "
+            f"candidate seeds {list(seeds)}: an edited file; restore it or start a new run"
+        )
+    row_schema = {"seed": INT_GE0, "env_steps": INT_GE0, "wall_time": FLOAT_GE0,
+                  "margin_mean": NUMBER}  # fmt: skip
+    for k, row in enumerate(data["candidates"]):
+        check_schema(row, row_schema, f"{where}: candidates[{k}]")
+    if sorted(r["seed"] for r in data["candidates"]) != sorted(seeds):
+        raise RunError(f"{where}: key 'candidates' does not list the seeds {list(seeds)}")
+    return data
 
 
 def is_finished(run_dir: str | Path) -> bool:

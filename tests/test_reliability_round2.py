@@ -485,3 +485,63 @@ def test_closed_stdin_and_stdout_are_one_line_and_non_zero(
     monkeypatch.setattr("sys.stdout", None)
     assert main(["table"]) == 141
     one_line_error(capsys, "output lost", "standard output is closed")
+
+
+# ------------------------------------------------------------ manifests and selections
+GOOD_MANIFEST = {
+    "wall_time": 1.5,
+    "first_success": None,
+    "progress_rows": 2,
+    "env_steps": 128,
+    "files": {"step_128.zip": {"bytes": 10, "sha256": "ab"}},
+}
+
+
+@pytest.mark.parametrize(
+    ("change", "needle"),
+    [
+        ({"wall_time": None}, "key 'wall_time' must be a finite number >= 0"),
+        ({"wall_time": -1.0}, "key 'wall_time' must be a finite number >= 0"),
+        ({"env_steps": 1.5}, "key 'env_steps' must be an integer >= 0"),
+        ({"env_steps": -128}, "key 'env_steps' must be an integer >= 0"),
+        ({"files": 3}, "key 'files' must be an object"),
+        ({"files": {"step_128.zip": {"bytes": 10}}}, "files.step_128.zip: key 'sha256'"),
+        ({"first_success": [1]}, "key 'first_success' must be null or"),
+    ],
+)
+def test_an_edited_manifest_is_one_line_naming_the_key(
+    tmp_path: Path, change: dict[str, object], needle: str
+) -> None:
+    from agents.runs import read_manifest_checked
+
+    p = tmp_path / "step_128.json"
+    p.write_text(json.dumps({**GOOD_MANIFEST, **change}), encoding="utf-8")
+    with pytest.raises(RunError, match=needle.replace("(", r"\(").replace("[", r"\[")):
+        read_manifest_checked(p)
+    data = {k: v for k, v in GOOD_MANIFEST.items() if k != "files"}
+    p.write_text(json.dumps(data), encoding="utf-8")  # an older manifest, without files
+    assert read_manifest_checked(p)["env_steps"] == 128
+
+
+def test_a_manifest_with_nan_wall_time_is_refused(tmp_path: Path) -> None:
+    from agents.runs import read_manifest_checked
+
+    p = tmp_path / "step_128.json"
+    p.write_text(json.dumps(GOOD_MANIFEST).replace("1.5", "NaN"), encoding="utf-8")
+    with pytest.raises(RunError, match="NaN is not a JSON number"):
+        read_manifest_checked(p)
+
+
+def test_a_selection_naming_an_unknown_seed_is_refused(tmp_path: Path) -> None:
+    from agents.runs import read_selection
+
+    rows = [{"seed": s, "env_steps": 64, "wall_time": 1.0, "margin_mean": 0.1} for s in (0, 1)]
+    p = tmp_path / "selection.json"
+    p.write_text(json.dumps({"kept_seed": 1, "candidates": rows}), encoding="utf-8")
+    assert read_selection(p, [0, 1])["kept_seed"] == 1
+    p.write_text(json.dumps({"kept_seed": 7, "candidates": rows}), encoding="utf-8")
+    with pytest.raises(RunError, match="'kept_seed' is 7, not one of"):
+        read_selection(p, [0, 1])
+    p.write_text(json.dumps({"kept_seed": 0, "candidates": rows[:1]}), encoding="utf-8")
+    with pytest.raises(RunError, match="does not list the seeds"):
+        read_selection(p, [0, 1])
