@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -545,3 +547,48 @@ def test_a_selection_naming_an_unknown_seed_is_refused(tmp_path: Path) -> None:
     p.write_text(json.dumps({"kept_seed": 0, "candidates": rows[:1]}), encoding="utf-8")
     with pytest.raises(RunError, match="does not list the seeds"):
         read_selection(p, [0, 1])
+
+
+# ------------------------------------------------------------ item 4: pipes (slow)
+def _shell(cmd: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    """``cmd`` in bash with this tree first on the path; ``PIPESTATUS`` of its first part
+    is printed last on stdout."""
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[1]), "OMP_NUM_THREADS": "1"}
+    return subprocess.run(
+        ["bash", "-c", cmd + '; echo "status=${PIPESTATUS[0]}"'],
+        cwd=cwd, env=env, capture_output=True, text=True, timeout=600, check=False,
+    )  # fmt: skip
+
+
+@pytest.mark.slow
+def test_a_piped_sweep_finishes_its_work_and_exits_non_zero(tmp_path: Path) -> None:
+    sweep = _sweep(tmp_path)
+    sweep.write_text(
+        sweep.read_text(encoding="utf-8").replace("[0.8, 0.9]", "[0.8, 0.85, 0.9]"),
+        encoding="utf-8",
+    )
+    creep = f"{sys.executable} -m creep_env.cli"
+    res = _shell(f"{creep} sweep {sweep} --max-parallel 1 | head -1", tmp_path)
+    assert res.stdout.strip().endswith("status=141"), (res.stdout, res.stderr)
+    assert "output lost (Broken pipe)" in res.stderr
+    out = tmp_path / "out"
+    assert len(json.loads((out / "sweep.json").read_text(encoding="utf-8"))["runs"]) == 3
+    assert len(list(out.rglob("evaluation.json"))) == 3
+    assert (out / "compare" / "compare.md").is_file()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("cmd", "status", "needle"),
+    [
+        ("table >&-", 141, "output lost"),
+        ("table > /dev/full", 1, "No space left on device"),
+        ("margin - <&-", 2, "stdin is closed"),
+    ],
+)
+def test_closed_streams_end_with_a_non_zero_status(
+    tmp_path: Path, cmd: str, status: int, needle: str
+) -> None:
+    res = _shell(f"{sys.executable} -m creep_env.cli {cmd}", tmp_path)
+    assert res.stdout.strip().endswith(f"status={status}"), (res.stdout, res.stderr)
+    assert needle in res.stderr and "Traceback" not in res.stderr
