@@ -137,6 +137,20 @@ class RayExecutor:
             )
         return True
 
+    def _init_keeping_sigterm(self, ray: Any) -> bool:
+        """``_init``, then the SIGTERM handler the sweep had (``ray.init`` installs a
+        crash handler that prints a stack dump instead of letting the sweep unwind and
+        exit 130, as the local backend does)."""
+        import signal
+        import threading
+
+        main = threading.current_thread() is threading.main_thread()
+        previous = signal.getsignal(signal.SIGTERM) if main else None
+        started = self._init(ray)
+        if main and previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+        return started
+
     def map(
         self, fn: Callable[[RunSpec], RunResult], specs: Sequence[RunSpec]
     ) -> Iterator[RunResult]:
@@ -147,7 +161,7 @@ class RayExecutor:
             import ray
         except ModuleNotFoundError:
             raise SweepError("--backend ray needs Ray: pip install 'creep_env[ray]'") from None
-        started = self._init(ray)
+        started = self._init_keeping_sigterm(ray)
         task = ray.remote(num_cpus=self.cpus_per_run, max_retries=0)(_run_packed)
         pending: dict[Any, RunSpec] = {}
         for k, spec in enumerate(specs):

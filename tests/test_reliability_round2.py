@@ -592,3 +592,32 @@ def test_closed_streams_end_with_a_non_zero_status(
     res = _shell(f"{sys.executable} -m creep_env.cli {cmd}", tmp_path)
     assert res.stdout.strip().endswith(f"status={status}"), (res.stdout, res.stderr)
     assert needle in res.stderr and "Traceback" not in res.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.ray
+def test_sigterm_during_a_ray_sweep_exits_130_quietly(tmp_path: Path) -> None:
+    import signal
+    import time
+
+    pytest.importorskip("ray")
+    write(tmp_path, tiny_yaml({"total_steps": 8192}), "t.yaml")
+    sweep = write(
+        tmp_path,
+        "out: out\nseeds: 2\ngroups:\n  - config: t.yaml\n    grid: {env.beta: [0.8, 0.85]}\n",
+        "s.yaml",
+    )
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[1]), "OMP_NUM_THREADS": "1"}
+    argv = [sys.executable, "-m", "creep_env.cli", "sweep", str(sweep), "--backend", "ray"]
+    proc = subprocess.Popen(
+        [*argv, "--max-parallel", "2", "--no-compare"],
+        cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )  # fmt: skip
+    t0 = time.monotonic()
+    while not list((tmp_path / "out").rglob("config.yaml")):  # a Ray task has started
+        assert proc.poll() is None and time.monotonic() - t0 < 300, proc.communicate()[0]
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, out
+    assert "SIGTERM received" not in out and out.strip().endswith("creep: interrupted"), out
