@@ -37,6 +37,7 @@ from agents.runs import (
     read_evaluation,
     recorded_config,
 )
+from creep_env.extras import needs_extra
 
 __all__ = ["GroupSummary", "compare_runs", "load_run", "summarise"]
 
@@ -332,7 +333,8 @@ def plot_margin_vs_beta(runs: Sequence[RunRecord], path: Path) -> None:
     if any(r.n_legs != 4 for r in runs):
         _plot_margin_vs_beta_oracle(runs, path)
         return
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -407,7 +409,8 @@ def _runner_up(n: int, geometry: Any, beta: float, best: float) -> float:
 def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
     """The oracle's best margin against beta for every (legs, body) among the runs, its
     best sequences named, and every run's evaluated points."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -472,7 +475,8 @@ def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
 
 def plot_learning_curves(runs: Sequence[RunRecord], path: Path) -> None:
     """Worst margin / optimum against env steps: median and interquartile band per group."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

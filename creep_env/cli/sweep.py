@@ -18,12 +18,11 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    try:
-        import yaml  # noqa: F401
-    except ModuleNotFoundError:
-        raise ValueError(
-            "creep sweep needs the [train] extra: pip install 'creep_env[train]'"
-        ) from None
+    from creep_env.extras import require
+
+    require("train", "creep sweep", "yaml")
+    if args.backend == "ray" and not args.dry_run:
+        require("ray", "--backend ray", "ray")
     from agents.sweep import expand, load_sweep, make_executor, run_sweep
 
     if args.dry_run:
