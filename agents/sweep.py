@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from agents.config import RL_ALGOS, check_runnable, config_to_dict, load_config, read_yaml
+from agents.preflight import check_budgets
 from agents.runs import (
     RunError,
     atomic_write_json,
@@ -219,6 +220,7 @@ def expand(sweep: Sweep, *, check: bool = True) -> list[RunSpec]:
                 cfg = load_config(group["config"], {**dict(overrides), "seed": seed})
                 if not checked:
                     check_runnable(cfg, f"{group['config']} (grid {label})")
+                    check_budgets(cfg, f"{group['config']} (grid {label})")
                     checked = True
                 run_dir = sweep.out / cfg.name / label / f"seed_{seed}"
                 if not run_dir.resolve().is_relative_to(root):  # pragma: no cover - belt

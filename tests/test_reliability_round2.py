@@ -621,3 +621,37 @@ def test_sigterm_during_a_ray_sweep_exits_130_quietly(tmp_path: Path) -> None:
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 130, out
     assert "SIGTERM received" not in out and out.strip().endswith("creep: interrupted"), out
+
+
+# ------------------------------------------------------------ item 7: config budgets
+@pytest.mark.parametrize(
+    ("cmd", "changes", "needle"),
+    [
+        (["baseline", "oracle"], {"env.beta": None, "env.beta_range": [0.8, 0.95],
+                                  "eval.n_grid": 2000}, "MAX_EVAL_BETAS"),
+        (["train"], {"env.beta": None, "env.beta_range": [0.8, 0.95],
+                     "eval.n_grid": 100_000_000}, "eval.n_grid 100,000,000"),
+        (["baseline", "cma"], {"baseline.cma_popsize": 100_000_000}, "MAX_CMA_POPSIZE"),
+        (["baseline", "cma"], {"baseline.cma_sigma0": 1e300}, "baseline.cma_sigma0"),
+    ],
+)  # fmt: skip
+def test_config_budgets_are_checked_before_the_folder_exists(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    cmd: list[str],
+    changes: dict[str, object],
+    needle: str,
+) -> None:
+    cfg = write(tmp_path, tiny_yaml(changes))
+    out = tmp_path / "run"
+    assert main([*cmd, "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
+    one_line_error(capsys, needle)
+    assert not out.exists()
+
+
+def test_a_sweep_pre_check_applies_the_budgets(tmp_path: Path) -> None:
+    from agents.sweep import expand, load_sweep
+
+    sweep = _sweep(tmp_path, "{baseline.batch_size: 64, eval.betas: [" + "0.9, " * 150 + "0.9]}")
+    with pytest.raises(ValueError, match="MAX_EVAL_BETAS"):
+        expand(load_sweep(sweep))

@@ -54,7 +54,11 @@ def _load(args: argparse.Namespace, algo: str | None = None) -> Any:
         overrides["seed"] = args.seed
     if algo is not None:
         overrides["algo"] = algo
-    return load_config(args.config, overrides)
+    from agents.preflight import check_budgets
+
+    cfg = load_config(args.config, overrides)
+    check_budgets(cfg, args.config)  # before the run folder exists
+    return cfg
 
 
 def _default_out(cfg: Any) -> Path:
@@ -228,6 +232,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from agents.baselines import run_baseline
     from agents.compare import compare_runs, markdown_table
     from agents.config import check_runnable, load_config
+    from agents.preflight import check_budgets
     from agents.train import train
 
     out = Path(args.out)
@@ -239,6 +244,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     cfg = load_config(args.config, {"seed": args.seed})
     oracle = load_config(args.config, {"seed": args.seed, "algo": "oracle"})
     check_runnable(cfg, args.config)
+    check_budgets(cfg, args.config)
     if out.exists():
         shutil.rmtree(out)
     out.mkdir(parents=True)
