@@ -655,3 +655,27 @@ def test_a_sweep_pre_check_applies_the_budgets(tmp_path: Path) -> None:
     sweep = _sweep(tmp_path, "{baseline.batch_size: 64, eval.betas: [" + "0.9, " * 150 + "0.9]}")
     with pytest.raises(ValueError, match="MAX_EVAL_BETAS"):
         expand(load_sweep(sweep))
+
+
+def test_a_geometry_reaching_beyond_the_coordinate_limit_is_refused_by_the_loader(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    geo = tmp_path / "g.json"
+    geo.write_text('{"hip_x": [1e6, 1e6, -1e6, -1e6], "reach": 1e6}', encoding="utf-8")
+    assert main(["table", "--geometry", str(geo)]) == 2
+    one_line_error(capsys, "g.json", "COORD_LIMIT")
+
+
+def test_a_sweep_whose_runs_failed_after_starting_reruns_once_corrected(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("mujoco")
+    sweep = _sweep(tmp_path, "{baseline.batch_size: 64, env.id: creep_env/CreepingGaitMujoco-v0}")
+    assert main(["sweep", str(sweep), "--max-parallel", "1", "--no-compare"]) == 2
+    capsys.readouterr()
+    folders = sorted((tmp_path / "out").rglob("config.yaml"))
+    assert len(folders) == 2  # each run failed after its folder was made
+    _sweep(tmp_path)  # the corrected sweep
+    assert main(["sweep", str(sweep), "--max-parallel", "1", "--no-compare"]) == 0
+    assert capsys.readouterr().err.count("replacing a failed start") == 2
+    assert len(list((tmp_path / "out").rglob("evaluation.json"))) == 2

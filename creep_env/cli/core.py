@@ -10,7 +10,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from creep_env.gait import MAX_LEGS, GaitError, GaitFormula
+from creep_env.gait import COORD_LIMIT, MAX_LEGS, GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import interference, margin_trace
 
@@ -179,9 +179,16 @@ def read_geometry(source: str) -> LegGeometry:
     except RecursionError:
         raise GaitError(f"{where}: not a geometry: the JSON is nested too deeply") from None
     try:
-        return LegGeometry.from_dict(data)
+        geometry = LegGeometry.from_dict(data)
     except (TypeError, ValueError) as exc:
         raise GaitError(f"{where}: bad geometry: {exc}") from None
+    far = max(abs(h) + r for h, r in zip(geometry.hip_x, geometry.reach, strict=True))
+    if far > COORD_LIMIT:  # a workspace's end would be a foot position out of range
+        raise GaitError(
+            f"{where}: bad geometry: a workspace reaches {far:g} strides from the COG, "
+            f"beyond COORD_LIMIT = {COORD_LIMIT:g} (|hip_x| + reach)"
+        )
+    return geometry
 
 
 _PROGRESS_MIN_LPS = 1000
