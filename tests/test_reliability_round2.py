@@ -679,3 +679,27 @@ def test_a_sweep_whose_runs_failed_after_starting_reruns_once_corrected(
     assert main(["sweep", str(sweep), "--max-parallel", "1", "--no-compare"]) == 0
     assert capsys.readouterr().err.count("replacing a failed start") == 2
     assert len(list((tmp_path / "out").rglob("evaluation.json"))) == 2
+
+
+@pytest.mark.slow
+@pytest.mark.physics
+def test_killing_render_while_it_encodes_keeps_the_previous_video(tmp_path: Path) -> None:
+    import signal
+    import time
+
+    pytest.importorskip("mujoco")
+    pytest.importorskip("imageio")
+    gait = _gait_file(tmp_path, 0.9)
+    out = tmp_path / "v.gif"
+    args = [sys.executable, "-m", "creep_env.cli", "render", gait, "--out", str(out)]
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[1]), "OMP_NUM_THREADS": "1"}
+    subprocess.run([*args, "--cycles", "0.5"], env=env, check=True, capture_output=True)
+    good = out.read_bytes()
+    proc = subprocess.Popen([*args, "--cycles", "3", "--fps", "50"], env=env)
+    t0 = time.monotonic()
+    while not list(tmp_path.glob(".v.*.part.gif")):  # encoding has begun
+        assert proc.poll() is None and time.monotonic() - t0 < 300
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert out.read_bytes() == good  # before: a 0-byte file where the good GIF was
