@@ -56,6 +56,7 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_text",
+    "check_no_links",
     "check_owner",
     "check_schema",
     "clear_failed_start",
@@ -546,6 +547,19 @@ def clear_failed_start(run_dir: str | Path) -> None:
             p.unlink()
 
 
+def check_no_links(run_dir: str | Path) -> None:
+    """``RunError`` if a file or folder a run writes (``RUN_FILES``, ``evaluation.json``)
+    is a symbolic link: a planted ``checkpoints`` or ``tb`` link would make the run write
+    outside its folder. (The run folder itself may be a link, e.g. to another disk.)"""
+    run = Path(run_dir)
+    for name in (*RUN_FILES, EVALUATION):
+        if (run / name).is_symlink():
+            raise RunError(
+                f"{run / name} is a symbolic link; a run writes only inside its folder, "
+                "remove the link"
+            )
+
+
 def _recorded_algo(cfg_path: Path) -> Any:
     """The ``algo`` of a config.yaml that may not load any more (None if unreadable)."""
     from agents.config import ConfigError, read_yaml
@@ -657,6 +671,7 @@ def write_header(
         import yaml
 
     run_dir.mkdir(parents=True, exist_ok=True)
+    check_no_links(run_dir)
     if not resumed:
         atomic_write_text(run_dir / "config.yaml", yaml.safe_dump(dict(config), sort_keys=False))
     append_text(

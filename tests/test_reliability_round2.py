@@ -122,6 +122,19 @@ def test_a_planted_command_symlink_is_not_appended_to(tmp_path: Path) -> None:
     assert victim.read_text(encoding="utf-8") == "precious\n"
 
 
+@pytest.mark.parametrize("name", ["checkpoints", "tb", "progress.csv", "evaluation.json"])
+def test_a_planted_link_among_the_run_files_is_refused(tmp_path: Path, name: str) -> None:
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / name).symlink_to(elsewhere)
+    cfg = load_config(write(tmp_path, TINY))
+    with pytest.raises(RunError, match=f"{name} is a symbolic link"):
+        write_header(run, config_to_dict(cfg), ["creep", "train"], resumed=False)
+    assert list(elsewhere.iterdir()) == []
+
+
 # ------------------------------------------------------------ guarded JSON reader
 @pytest.mark.parametrize(
     ("text", "needle"),
