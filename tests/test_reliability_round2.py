@@ -716,3 +716,19 @@ def test_killing_render_while_it_encodes_keeps_the_previous_video(tmp_path: Path
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert out.read_bytes() == good  # before: a 0-byte file where the good GIF was
+
+
+def test_every_ranged_flag_documents_its_range_in_the_help() -> None:
+    import argparse
+
+    from creep_env.cli import build_parser
+    from creep_env.cli.physics import LIMITS
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for command in ("walk", "render", "probe"):
+        parser = sub.choices[command]
+        for action in parser._actions:
+            flag = next((o for o in action.option_strings if o in LIMITS), None)
+            if flag is not None:
+                lo, hi = LIMITS[flag]
+                assert f"{lo:g}-{hi:g}" in (action.help or ""), (command, flag, action.help)

@@ -269,7 +269,7 @@ def _common(p: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         metavar="M",
-        help="stride length, metres (0.4; with --robot 0.3)",
+        help="stride length, metres, 0.01-10 (0.4; with --robot 0.3)",
     )
     p.add_argument(
         "--geometry",
@@ -280,12 +280,12 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def _video_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--fps", type=float, default=25.0, help="video frame rate (25)")
+    p.add_argument("--fps", type=float, default=25.0, help="video frame rate, 1-120 (25)")
     p.add_argument(
-        "--speed", type=float, default=2.0, help="simulated seconds per video second (2)"
+        "--speed", type=float, default=2.0, help="simulated seconds per video second, 0.01-100 (2)"
     )
-    p.add_argument("--width", type=int, default=640, help="frame width, pixels (640)")
-    p.add_argument("--height", type=int, default=480, help="frame height, pixels (480)")
+    p.add_argument("--width", type=int, default=640, help="frame width, pixels, 16-1280 (640)")
+    p.add_argument("--height", type=int, default=480, help="frame height, pixels, 16-960 (480)")
 
 
 def register(sub: Any) -> None:
@@ -300,7 +300,7 @@ def register(sub: Any) -> None:
         "centre of mass (strides).",
     )
     _common(p)
-    p.add_argument("--t", type=float, required=True, metavar="T", help="time in cycles")
+    p.add_argument("--t", type=float, required=True, metavar="T", help="time in cycles, 0-1")
     p.add_argument(
         "--hold",
         type=float,
@@ -318,9 +318,9 @@ def register(sub: Any) -> None:
         "feet; report distance, maximum tilt, minimum measured margins and whether it tipped.",
     )
     _common(w)
-    w.add_argument("--cycles", type=float, default=3.0, help="gait cycles (3)")
+    w.add_argument("--cycles", type=float, default=3.0, help="gait cycles, 0.01-1000 (3)")
     w.add_argument(
-        "--period", type=float, default=None, help="seconds per cycle (4; with --robot 8)"
+        "--period", type=float, default=None, help="seconds per cycle, 0.1-3600 (4; with --robot 8)"
     )
     w.add_argument("--video", metavar="FILE", help="also write a video (.mp4 or .gif)")
     w.add_argument(
@@ -341,7 +341,7 @@ def register(sub: Any) -> None:
     )
     _common(r)
     r.add_argument("--out", required=True, metavar="FILE", help="output .mp4 or .gif")
-    r.add_argument("--cycles", type=float, default=2.0, help="gait cycles (2)")
-    r.add_argument("--period", type=float, default=4.0, help="seconds per cycle (4)")
+    r.add_argument("--cycles", type=float, default=2.0, help="gait cycles, 0.01-1000 (2)")
+    r.add_argument("--period", type=float, default=4.0, help="seconds per cycle, 0.1-3600 (4)")
     _video_options(r)
     r.set_defaults(handler=_cmd_render)

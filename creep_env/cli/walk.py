@@ -130,7 +130,7 @@ def register(sub: Any) -> None:
         "--stride",
         default="1",
         metavar="L",
-        help="stride in env units (default 1); the env's swing is L (1 - beta)",
+        help="stride in env units, 0.001-1000 (default 1); the env's swing is L (1 - beta)",
     )
     p.add_argument(
         "--geometry",
