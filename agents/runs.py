@@ -619,6 +619,7 @@ def check_owner(run_dir: str | Path, config: Mapping[str, Any], *, restart: bool
     a folder with results of the same config is continued; otherwise it must be
     resumed, not started again."""
     run = Path(run_dir)
+    check_no_links(run)  # before anything in the folder is read or replaced
     cfg_path = run / "config.yaml"
     if not cfg_path.exists():
         return False

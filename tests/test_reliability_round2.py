@@ -132,6 +132,8 @@ def test_a_planted_link_among_the_run_files_is_refused(tmp_path: Path, name: str
     cfg = load_config(write(tmp_path, TINY))
     with pytest.raises(RunError, match=f"{name} is a symbolic link"):
         write_header(run, config_to_dict(cfg), ["creep", "train"], resumed=False)
+    with lock_run(run), pytest.raises(RunError, match=f"{name} is a symbolic link"):
+        check_owner(run, config_to_dict(cfg), restart=True)  # the first thing a run does
     assert list(elsewhere.iterdir()) == []
 
 
