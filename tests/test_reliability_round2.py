@@ -734,3 +734,18 @@ def test_every_ranged_flag_documents_its_range_in_the_help() -> None:
             if flag is not None:
                 lo, hi = LIMITS[flag]
                 assert f"{lo:g}-{hi:g}" in (action.help or ""), (command, flag, action.help)
+
+
+@pytest.mark.slow
+@pytest.mark.train
+def test_a_piped_demo_runs_the_oracle_and_the_comparison_and_exits_non_zero(
+    tmp_path: Path,
+) -> None:
+    cfg = write(tmp_path, TINY)
+    creep = f"{sys.executable} -m creep_env.cli"
+    res = _shell(f"{creep} demo --config {cfg} --out {tmp_path / 'd'} --quiet | head -1", tmp_path)
+    status = int(res.stdout.strip().rsplit("status=", 1)[1])
+    assert status in (1, 141), (res.stdout, res.stderr)  # 1: the tiny run fails, unpiped too
+    assert "output lost" in res.stderr
+    assert (tmp_path / "d" / "oracle" / "evaluation.json").is_file()
+    assert (tmp_path / "d" / "compare" / "compare.md").is_file()
