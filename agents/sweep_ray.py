@@ -72,6 +72,33 @@ def _run_packed(
     return replace(result, run_dir=spec.run_dir), packed
 
 
+REACH_TIMEOUT_S = 5.0
+"""How long ``check_reachable`` waits for a Ray head to accept a connection."""
+
+
+def check_reachable(address: str) -> None:
+    """Refuse at once (``SweepError``, one line) a ``HOST:PORT`` or ``ray://HOST:PORT``
+    address that accepts no TCP connection within ``REACH_TIMEOUT_S``: ``ray.init``
+    would retry it for minutes. ``auto`` and addresses without a port are left to Ray."""
+    import socket
+
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        return
+    if not 0 < int(port) < 65536:
+        raise SweepError(f"--address {address}: port {port} is outside 1-65535")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), REACH_TIMEOUT_S):
+            pass
+    except OSError as exc:
+        why = exc.strerror or type(exc).__name__
+        raise SweepError(
+            f"--address {address}: no Ray cluster answers there ({why}); start one with "
+            "`ray start --head` or give its address"
+        ) from None
+
+
 class RayExecutor:
     """Runs the specs as Ray tasks (one CPU each by default)."""
 
@@ -85,6 +112,8 @@ class RayExecutor:
             raise SweepError(f"--max-parallel must be >= 1, got {max_parallel}")
         if cpus_per_run <= 0:
             raise SweepError(f"cpus_per_run must be > 0, got {cpus_per_run}")
+        if address is not None:
+            check_reachable(address)
         self.address = address
         self.max_parallel = max_parallel
         self.cpus_per_run = cpus_per_run
@@ -109,6 +138,20 @@ class RayExecutor:
             )
         return True
 
+    def _init_keeping_sigterm(self, ray: Any) -> bool:
+        """``_init``, then the SIGTERM handler the sweep had (``ray.init`` installs a
+        crash handler that prints a stack dump instead of letting the sweep unwind and
+        exit 130, as the local backend does)."""
+        import signal
+        import threading
+
+        main = threading.current_thread() is threading.main_thread()
+        previous = signal.getsignal(signal.SIGTERM) if main else None
+        started = self._init(ray)
+        if main and previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+        return started
+
     def map(
         self, fn: Callable[[RunSpec], RunResult], specs: Sequence[RunSpec]
     ) -> Iterator[RunResult]:
@@ -117,7 +160,7 @@ class RayExecutor:
             return
         with needs_extra("ray", "--backend ray"):
             import ray
-        started = self._init(ray)
+        started = self._init_keeping_sigterm(ray)
         task = ray.remote(num_cpus=self.cpus_per_run, max_retries=0)(_run_packed)
         pending: dict[Any, RunSpec] = {}
         for k, spec in enumerate(specs):
