@@ -138,10 +138,26 @@ class GaitTask:
         self._compiled_ordered = self.clipped_keys and not self.want_static
         """The step runs ``creep_env.engine.ordered_gait`` (decoder and kernel compiled)."""
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
-        # per-task caches of the pure functions of (sequence, beta) below
+        self._make_caches()
+
+    _CACHES = ("_optimum_cached", "_seq_optimum_cached", "_table_i_cached")
+    """Attributes holding per-task ``lru_cache`` wrappers (not picklable: rebuilt)."""
+
+    def _make_caches(self) -> None:
+        """Per-task caches of the pure functions of ``(sequence, beta)`` below."""
         self._optimum_cached = functools.lru_cache(_CACHE_SIZE)(self._optimum)
         self._seq_optimum_cached = functools.lru_cache(_CACHE_SIZE)(self._seq_optimum)
         self._table_i_cached = functools.lru_cache(_CACHE_SIZE)(self._table_i)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The task without its caches (an ``lru_cache`` of a bound method cannot be
+        pickled; the cached values are pure functions of their arguments)."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._CACHES}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Restore a ``__getstate__`` and start with empty caches."""
+        self.__dict__.update(state)
+        self._make_caches()
 
     # ------------------------------------------------------------ contexts
     def sample_beta(self, rng: np.random.Generator) -> float:

@@ -69,6 +69,7 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from creep_env.arrays import BoolArray, FloatArray, GaitArrays
+from creep_env.envs.checks import refuse_non_numeric
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.spec import (
@@ -154,9 +155,11 @@ class Encoding(ABC):
         """The action as a list of floats, clipped to ``[-1, 1]``.
 
         Raises:
-            ValueError: wrong size, or a non-finite entry.
+            ValueError: wrong size, an entry that is not a number (a string, an object
+                array), or a non-finite entry.
         """
         if self.lead_bound != 1.0:  # an option unbounds the first n - 1 components
+            refuse_non_numeric(action)
             try:
                 a = np.array(action, dtype=np.float64)
             except (TypeError, ValueError):
@@ -178,6 +181,7 @@ class Encoding(ABC):
                 and _isfinite(sum(vals))
             ):
                 return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in vals]
+            refuse_non_numeric(action)
         else:
             try:
                 vals = list(action)
@@ -186,6 +190,7 @@ class Encoding(ABC):
                     f"action must have shape ({self.dim},), got a {type(action).__name__} "
                     f"of shape {np.shape(action)}"
                 ) from None
+            refuse_non_numeric(vals)
         if type(vals) is not list or len(vals) != self.dim or (vals and isinstance(vals[0], list)):
             raise ValueError(
                 f"action must have shape ({self.dim},), got {np.shape(action)} "
@@ -202,6 +207,7 @@ class Encoding(ABC):
     def clean_batch(self, actions: ArrayLike) -> FloatArray:
         """``(B, dim)`` float64 copy of ``actions``, clipped (the first n - 1 components
         read by ``_read_lead`` where an option unbounds them); raises like ``clean``."""
+        refuse_non_numeric(actions)
         a = np.array(actions, dtype=np.float64)
         if a.ndim != 2 or a.shape[1] != self.dim:
             raise ValueError(f"actions must have shape (B, {self.dim}), got {a.shape}")

@@ -53,6 +53,7 @@ environment's (bit for bit on the default path, else to 1e-12).
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import numpy as np
@@ -64,6 +65,7 @@ from creep_env.arrays import FloatArray
 from creep_env.batch import batch_min_longitudinal_margin
 from creep_env.continuation import continue_margins
 from creep_env.engine import ordered_rows
+from creep_env.envs.checks import autoreset_arg, numeric_actions
 from creep_env.envs.creeping_gait import GaitTask
 from creep_env.envs.encodings import OrderedEncoding, sequence_legs_batch
 from creep_env.gait import EVENT_TOL, GaitFormula
@@ -103,17 +105,9 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
-        modes = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
-        try:
-            mode = AutoresetMode(autoreset_mode)
-        except ValueError:
-            mode = None
-        if mode not in modes:
-            raise ValueError(
-                f"autoreset_mode = {autoreset_mode!r}; choose AutoresetMode.SAME_STEP or "
-                "AutoresetMode.NEXT_STEP (every episode lasts one step, so DISABLED has no use)"
-            )
-        self.autoreset_mode: AutoresetMode = modes[modes.index(mode)]
+        self.autoreset_mode = autoreset_arg(
+            autoreset_mode, "every episode lasts one step, so DISABLED has no use"
+        )
         self.metadata = {**type(self).metadata, "autoreset_mode": self.autoreset_mode}
         self._pending_reset = False
         """NEXT_STEP: the last step ended the episodes; the next step resets them."""
@@ -231,7 +225,7 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
                 acts = self.encoding.clean_batch(acts)
             m_long, (b, g, d, p), seq_legs = ordered_rows(acts, beta, self._geo)
         else:
-            b, g, d, p = self.encoding.decode_batch(actions, beta)
+            b, g, d, p = self.encoding.decode_batch(self._actions(actions), beta)
             m_long = batch_min_longitudinal_margin(b, g, d, p, validate=False)
             seq_legs = sequence_legs_batch(p)
         bad = None
@@ -271,13 +265,36 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
 
     def _actions(self, actions: Any) -> NDArray[Any]:
         """``actions`` as an ``(N, dim)`` array of numbers (not copied)."""
-        act = np.asarray(actions)
-        shape = (self.num_envs, self.encoding.dim)
-        if act.shape != shape:
-            raise ValueError(f"actions must have shape {shape}, got {act.shape}")
-        if act.dtype.kind not in "fiub":
-            raise ValueError(f"actions must be numbers, got dtype {act.dtype}")
-        return act
+        return numeric_actions(actions, (self.num_envs, self.encoding.dim))
+
+    def get_state(self) -> dict[str, Any]:
+        """What the next steps depend on, for exact checkpoints: the contexts of the
+        pending observations (``beta``, None before the first ``reset``), whether they
+        share one value, whether a NEXT_STEP reset is due, and the generator's state
+        (``rng``, ``np_random.bit_generator.state``). Copies; ``set_state`` restores them."""
+        return {
+            "beta": None if self._beta is None else self._beta.copy(),
+            "beta_scalar": self._beta_scalar,
+            "pending_reset": self._pending_reset,
+            "rng": copy.deepcopy(self.np_random.bit_generator.state),
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore a ``get_state`` (same settings and ``num_envs``); a state without
+        ``rng`` keeps the current generator."""
+        beta = state["beta"]
+        if beta is not None:
+            beta = np.array(beta, dtype=np.float64)
+            if beta.shape != (self.num_envs,):
+                raise ValueError(
+                    f"state['beta'] has shape {beta.shape}; this env has {self.num_envs} envs"
+                )
+        self._beta = beta
+        scalar = state.get("beta_scalar")
+        self._beta_scalar = None if scalar is None else float(scalar)
+        self._pending_reset = bool(state.get("pending_reset", False))
+        if state.get("rng") is not None:
+            self.np_random.bit_generator.state = copy.deepcopy(state["rng"])
 
     def _optima(self, beta: FloatArray, beta_scalar: float | None = None) -> FloatArray:
         task = self.task

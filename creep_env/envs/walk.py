@@ -33,6 +33,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from creep_env.envs.checks import refuse_non_numeric
 from creep_env.envs.walk_kernel import WalkState
 from creep_env.gait import GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
@@ -391,15 +392,29 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self._n = self.task.n_legs
         self.state = WalkState(self.task, 1, record=True)
         """The machine: one row of the compiled step (``walk_kernel``)."""
+        self._bind_views()
+        self._row = np.zeros(1, dtype=np.intp)
+        self._act = np.zeros((1, 2))
+        self._done = True
+
+    _VIEWS = ("p", "down", "lift_x", "target", "land_t", "lift_t", "td_t")
+
+    def _bind_views(self) -> None:
         st = self.state
         self.p, self.down = st.p[0], st.down[0]
         self.lift_x, self.target = st.lift_x[0], st.target[0]
         """Supporting foot: its anchor (x = p - t) and lift-off point; every foot: where
         it lands after its next (or current) swing (views of the state's row)."""
         self.land_t, self.lift_t, self.td_t = st.land_t[0], st.lift_t[0], st.td_t[0]
-        self._row = np.zeros(1, dtype=np.intp)
-        self._act = np.zeros((1, 2))
-        self._done = True
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The env without its views of the state's row (pickle would copy them apart
+        from the state); ``__setstate__`` binds them again."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._bind_views()
 
     # ------------------------------------------------------------ reset / state
     @property
@@ -482,6 +497,7 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         """The deciding leg's lift-off point and landing spot; walk to the next touchdown."""
         if self._done:
             raise gym.error.ResetNeeded("the episode is over: call reset()")
+        refuse_non_numeric(action)
         try:
             a0, a1 = action.tolist() if isinstance(action, np.ndarray) else action
             a0, a1 = float(a0), float(a1)

@@ -257,23 +257,28 @@ def _observe(
 
 @_jit
 def _step(
-    act: NDArray[np.floating[Any]], exact: bool, fs: F, down: B, pend: B, rs: F, fell: B,
-    geo: F, c: F, ev: F, ecount: NDArray[np.int64], reward: F, done: B, m_now: F,
+    act: NDArray[np.floating[Any]], exact: bool, active: B, fs: F, down: B, pend: B, rs: F,
+    fell: B, geo: F, c: F, ev: F, ecount: NDArray[np.int64], reward: F, done: B, m_now: F,
     obs: NDArray[np.float32], leg: NDArray[np.int64], auto: int, pool: F,
     cursor: NDArray[np.int64], fin: F, fin_obs: NDArray[np.float32],
 ) -> bool:  # fmt: skip
-    """One decision per row (see ``WalkState.step``); False (and nothing done) if an
-    action is not finite. ``auto``: 0 no autoreset; 1 a row that ended starts again at
+    """One decision per ``active`` row (see ``WalkState.step``; the others keep their
+    state, reward 0, not done); False (and nothing done) if an active row's action is
+    not finite. ``auto``: 0 no autoreset; 1 a row that ended starts again at
     ``lo + span * u``, u the next n numbers of ``pool`` from ``cursor[0]`` on; 2 at the
     workspaces' centres (how it ended first in ``fin`` and ``fin_obs``)."""
     rows, n = down.shape
     for r in range(rows):
-        if not (np.isfinite(act[r, 0]) and np.isfinite(act[r, 1])):
+        if active[r] and not (np.isfinite(act[r, 0]) and np.isfinite(act[r, 1])):
             return False
     x = np.empty(n)
     pos = np.empty(n)
     still = np.zeros(n)
     for r in range(rows):
+        if not active[r]:
+            reward[r] = 0.0
+            done[r] = False
+            continue
         k = 0
         while k < n - 1 and not pend[r, k]:
             k += 1
@@ -399,9 +404,25 @@ class WalkState:
         self.obs = np.zeros((N, task.obs_dim), dtype=np.float32)
         self.leg = np.zeros(N, dtype=np.int64)
         """The deciding leg of every row (1..n; 0: none), after ``start`` and ``step``."""
+        self._all_rows = np.ones(N, dtype=np.bool_)
+        self._bind_views()
+
+    _VIEWS = ("p", "lift_x", "target", "land_t", "lift_t", "td_t", "t", "low", "score")
+    """Named rows of ``fs`` and ``rs`` (views: writing the arrays updates them)."""
+
+    def _bind_views(self) -> None:
         self.p, self.lift_x, self.target = self.fs[P], self.fs[LIFT_X], self.fs[TARGET]
         self.land_t, self.lift_t, self.td_t = self.fs[LAND_T], self.fs[LIFT_T], self.fs[TD_T]
         self.t, self.low, self.score = self.rs[T], self.rs[LOW], self.rs[SCORE]
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The state without its views (pickle would copy each view on its own, so they
+        would stop following ``fs`` and ``rs``); ``__setstate__`` binds them again."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._bind_views()
 
     def start(self, rows: NDArray[np.intp], pos: F, left: F) -> None:
         """Start the episodes of ``rows`` (``(k, n)`` postures and swing times left);
@@ -419,13 +440,16 @@ class WalkState:
         act: NDArray[np.floating[Any]],
         exact: bool = False,
         rng: np.random.Generator | None = None,
+        active: NDArray[np.bool_] | None = None,
     ) -> None:
         """One decision per row: ``act`` ``(N, 2)`` C-contiguous float32 or float64 Box
         actions (clipped), or with ``exact`` the lift-off and landing x themselves
         (inside the workspace). Fills ``reward``, ``done``, ``m_now``, ``obs`` and
         ``leg``; a done row stays as it ended. ``ValueError`` (and no step) if an action
         is not finite. With ``autoreset``, rows that end start again in the same step
-        (``fell``, ``fin`` and ``fin_obs`` say how they ended; random starts from ``rng``)."""
+        (``fell``, ``fin`` and ``fin_obs`` say how they ended; random starts from ``rng``).
+        ``active`` (``(N,)`` bool, default all): the rows that step; the others keep their
+        state, reward 0 and not done (the vector env's NEXT_STEP resets)."""
         if self.auto == 1:
             need = self.fell.shape[0] * self.fs.shape[2]
             if self.pool.shape[0] - int(self.cursor[0]) < need:
@@ -434,8 +458,10 @@ class WalkState:
                 rest = self.pool[int(self.cursor[0]) :]
                 self.pool = np.concatenate([rest, rng.uniform(0.5, 1.0, 16 * need)])
                 self.cursor[0] = 0
+        if active is None:
+            active = self._all_rows
         ok = _step(
-            act, exact, self.fs, self.down, self.pend, self.rs, self.fell, self.geo, self.c,
+            act, exact, active, self.fs, self.down, self.pend, self.rs, self.fell, self.geo, self.c,
             self.ev, self.ecount, self.reward, self.done, self.m_now, self.obs, self.leg,
             self.auto, self.pool, self.cursor, self.fin, self.fin_obs,
         )  # fmt: skip

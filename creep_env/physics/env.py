@@ -261,6 +261,11 @@ class CreepingGaitMujocoEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         frame: NDArray[np.uint8] = self._renderer.render()
         return frame
 
+    def __getstate__(self) -> dict[str, Any]:
+        """The environment without its renderer (an OpenGL context cannot be pickled;
+        ``render`` builds a new one when asked)."""
+        return {**self.__dict__, "_renderer": None}
+
     def close(self) -> None:
         """Free the renderer's OpenGL context."""
         if self._renderer is not None:
