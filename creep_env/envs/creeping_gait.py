@@ -600,6 +600,9 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self._obs = np.array([self.task.beta], dtype=np.float32)
         """``[beta]`` of the current episode; ``reset`` and ``step`` return copies."""
         self._last: tuple[GaitFormula, dict[str, Any], float] | None = None
+        """The last gait played, its info and reward (kept until the next step)."""
+        self._frame: NDArray[np.uint8] | str | None = None
+        """``render()`` of ``_last`` (drawn at the first call after the step)."""
         self._ended = False
         """The episode's one step was taken: ``step`` needs a ``reset`` first."""
 
@@ -619,8 +622,7 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         if beta != self._beta:
             self._obs = np.array([beta], dtype=np.float32)
         self._beta = beta
-        self._last = None
-        self._ended = False
+        self._ended = False  # _last stays: render() shows the last gait until the next step
         return self._obs.copy(), {"beta": beta}
 
     def step(
@@ -633,11 +635,16 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         if self.render_mode is not None:
             g = info["gait"]
             self._last = (GaitFormula(beta, g["gamma"], g["delta"], g["phi"]), info, reward)
+            self._frame = None
         return self._obs.copy(), reward, True, False, info
 
     def render(self) -> NDArray[np.uint8] | str | None:
         """``rgb_array``: support patterns, gait diagram and margin over the cycle of the
-        last gait (uint8 ``(H, W, 3)``); ``ansi``: a text summary."""
+        last gait played (uint8 ``(H, W, 3)``); ``ansi``: a text summary. The last gait
+        stays on show after ``reset`` until the next step, so a video recorder that
+        renders after the automatic reset of a one-step episode (rl_zoo3's
+        ``record_video``, SB3's ``VecVideoRecorder``) or at the next episode's start
+        (Gymnasium's ``RecordVideo``) shows the gait; a placeholder before the first step."""
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; returning None")
             return None
@@ -648,14 +655,17 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
             from creep_env.envs.render import render_blank
 
             return render_blank(beta)
-        gait, info, reward = self._last
-        if self.render_mode == "ansi":
-            from creep_env.envs.render import ansi_summary
+        if self._frame is None:  # drawn once per gait: a recorder asks again after reset
+            gait, info, reward = self._last
+            if self.render_mode == "ansi":
+                from creep_env.envs.render import ansi_summary
 
-            return ansi_summary(gait, info, reward)
-        from creep_env.envs.render import render_gait
+                self._frame = ansi_summary(gait, info, reward)
+            else:
+                from creep_env.envs.render import render_gait
 
-        return render_gait(gait, info, reward)
+                self._frame = render_gait(gait, info, reward)
+        return self._frame if isinstance(self._frame, str) else self._frame.copy()
 
 
 with_arguments_table(CreepingGaitEnv, ARGUMENTS_TABLE)
