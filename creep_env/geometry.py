@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from creep_env.gait import COORD_LIMIT, EVENT_TOL, GaitError, check_leg_count, check_numbers
 
-__all__ = ["LegGeometry", "regular_min_clearance"]
+__all__ = ["EQ38_FIT_TOL", "LegGeometry", "eq38_crawl_fits", "regular_min_clearance"]
 
 
 @dataclass(frozen=True, slots=True, init=False)
@@ -131,6 +131,30 @@ class LegGeometry:
         if missing:
             raise GaitError(f"geometry is missing key(s) {', '.join(missing)}")
         return cls(data["hip_x"], data["reach"], data.get("half_width", 0.25))
+
+
+EQ38_FIT_TOL = 1e-12
+"""Slack of ``eq38_crawl_fits`` (strides): the Eq. 38 crawl of the default geometry
+fills its workspaces exactly, so rounding must not refuse it."""
+
+
+def eq38_crawl_fits(geometry: LegGeometry, stroke: float) -> bool:
+    """Whether an Eq. 38 crawl with strokes of length ``stroke`` fits the quadruped's
+    workspaces with symmetric feet: front strokes ``[A - stroke/2, A + stroke/2]``, hind
+    ``[-A - stroke/2, -A + stroke/2]`` for some ``A >= stroke/2`` (Eq. 53, no
+    interference). False for other than four legs.
+
+    The gait-design task asks it with ``stroke = beta`` (then Table I's ``beta - 3/4`` is
+    the geometry's optimum, Thm. 7); the walking task with its longest stroke."""
+    if geometry.n_legs != 4:
+        return False
+    lo_f = max(geometry.workspace(1)[0], geometry.workspace(2)[0])
+    hi_f = min(geometry.workspace(1)[1], geometry.workspace(2)[1])
+    lo_h = max(geometry.workspace(3)[0], geometry.workspace(4)[0])
+    hi_h = min(geometry.workspace(3)[1], geometry.workspace(4)[1])
+    a_min = max(stroke / 2, lo_f + stroke / 2, stroke / 2 - hi_h)
+    a_max = min(hi_f - stroke / 2, -lo_h - stroke / 2)
+    return a_min <= a_max + EQ38_FIT_TOL
 
 
 def regular_min_clearance(beta: ArrayLike, gamma: ArrayLike, phi: ArrayLike) -> NDArray[np.float64]:

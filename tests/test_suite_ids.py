@@ -91,7 +91,7 @@ def test_id_is_its_documented_configuration(env_id: str) -> None:
     task = env.unwrapped.task
     kw = TASK_KWARGS[env_id]
     assert task.n_legs == kw.get("n_legs", 4)
-    assert task.encoding_name == kw.get("encoding", "ordered")
+    assert task.spec.encoding == kw.get("encoding", "ordered")
     assert task.beta_range == kw.get("beta_range")
     assert task.full_info == kw.get("full_info", True)
     if task.beta_range is None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Any, SupportsFloat
+from typing import Any, NamedTuple, SupportsFloat, TypeVar
 
 import gymnasium as gym
 import numpy as np
@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from creep_env.engine import gait_summary, ordered_gait
 from creep_env.envs.encodings import Encoding, make_encoding
 from creep_env.gait import EVENT_TOL, GaitFormula, gait_name, sequence_string
-from creep_env.geometry import regular_min_clearance
+from creep_env.geometry import LegGeometry, eq38_crawl_fits, regular_min_clearance
 from creep_env.margins import min_static_margin
 from creep_env.spec import (
     RewardKind,
@@ -49,6 +49,7 @@ show it; a test keeps them equal)."""
 
 
 _isfinite = math.isfinite
+_B = TypeVar("_B", float, NDArray[np.float64])
 _SeqInfo = tuple[str, float | None, float | None]
 """Per footfall sequence at one beta: ``(gait_name, table_i, sequence_optimum)``."""
 
@@ -60,6 +61,28 @@ def _table_i_forms() -> dict[str, tuple[float, float]]:
     from creep_env.paper import TABLE_I
 
     return {seq: (float(f.slope), float(f.intercept)) for seq, f in TABLE_I.items()}
+
+
+def crawl_optimum(beta: _B) -> _B:
+    """The closed-form optimum: Table I's ``beta - 3/4`` of the crawl 1423 (Eq. 41), in
+    floats (``creep_env.paper.table_i_margin("1423", beta)`` bit for bit), of a duty
+    factor or an array of them. The one place the task computes it."""
+    slope, intercept = _table_i_forms()["1423"]
+    out: _B = slope * beta + intercept
+    return out
+
+
+class _Played(NamedTuple):
+    """A decoded gait as the step reports it (lists), with its flags."""
+
+    beta: float
+    gamma: list[float]
+    delta: list[float] | None
+    """None: the encoding's lateral positions (copied into the info)."""
+    phi: list[float]
+    sequence: str
+    creeping: bool
+    singular: bool
 
 
 _CACHE_SIZE = 65536
@@ -93,48 +116,32 @@ class GaitTask:
         elif settings:
             raise ValueError("GaitTask takes a TaskSpec or keywords, not both")
         self.spec = spec
-        """The validated settings (``creep_env.spec.TaskSpec``)."""
-        self.n_legs = spec.n_legs
-        self.beta = spec.beta
-        self.beta_range = spec.beta_range
-        self.beta_low, self.beta_high = spec.beta_low, spec.beta_high
-        self.creeping_threshold = spec.creeping_threshold
-        self.reward_kind: RewardKind = spec.reward
-        self.margin_floor = spec.margin_floor
-        self.stride_length = spec.stride_length
+        """The validated settings (``creep_env.spec.TaskSpec``): the task reads them here."""
         self.scale = 1.0 if spec.stride_length is None else spec.stride_length
-        self.geometry = spec.leg_geometry
-        self.full_info = spec.full_info
-        self.static_info = spec.static_info
-        self.check_interference = self.geometry.same_side_overlap() is not None
+        """Strides to reward units: ``stride_length``, 1 if None."""
+        self.check_interference = spec.leg_geometry.same_side_overlap() is not None
         """Same-side workspaces overlap: each gait is checked for Eq. 50-51 and an
         interfering one is infeasible (margin ``-inf``, ``info["interference"]``)."""
         self.want_static = spec.static_info or spec.reward == "static"
         """Whether each step computes the static margin (a convex hull per phase end)."""
-        self.encoding_name = spec.encoding
         self.encoding: Encoding = make_encoding(
             spec.encoding,
-            self.n_legs,
-            self.geometry,
+            spec.n_legs,
+            spec.leg_geometry,
             snap_tol=spec.snap_tol,
             phase_actions=spec.phase_actions,
             key_actions=spec.key_actions,
         )
-        self._crawl_form = _table_i_forms()["1423"]
-        self.closed_form = self.eq38_fits(self.beta_high)
+        self.closed_form = self.eq38_fits(spec.beta_high)
         """Quadruped whose workspaces hold an Eq. 38 crawl at every beta of the task: the
         optimum is Table I's ``beta - 3/4`` (no LP)."""
-        self._static_reward = spec.reward == "static"
-        self._continued = spec.reward == "longitudinal_continued"
-        """Non-straddling gaits get ``creep_env.continuation``'s finite value, not -inf."""
-        self._delta = self.encoding.delta
         enc = self.encoding
         self.decoder_rows = np.array([enc.placement_lo, enc.placement_span, enc.delta])
         """Workspace rear ends, lengths and lateral positions (the compiled decoder's)."""
         self.clipped_keys = spec.encoding == "ordered" and spec.key_actions == "clip"
         """The compiled decoder reads the actions themselves (free keys: ``clean_batch``'s)."""
-        self._gait_buf = np.zeros((4, self.n_legs))
-        self._order_buf = np.zeros(self.n_legs - 1, dtype=np.int64)
+        self._gait_buf = np.zeros((4, spec.n_legs))
+        self._order_buf = np.zeros(spec.n_legs - 1, dtype=np.int64)
         self._compiled_ordered = self.clipped_keys and not self.want_static
         """The step runs ``creep_env.engine.ordered_gait`` (decoder and kernel compiled)."""
         self._episode: tuple[float, float | None, float | None, dict[str, _SeqInfo]] | None = None
@@ -159,33 +166,84 @@ class GaitTask:
         self.__dict__.update(state)
         self._make_caches()
 
+    # ------------------------------------------- settings (read from the spec)
+    @property
+    def n_legs(self) -> int:
+        """``spec.n_legs``."""
+        return self.spec.n_legs
+
+    @property
+    def beta(self) -> float:
+        """``spec.beta``: the duty factor without ``beta_range``."""
+        return self.spec.beta
+
+    @property
+    def beta_range(self) -> tuple[float, float] | None:
+        """``spec.beta_range``."""
+        return self.spec.beta_range
+
+    @property
+    def beta_low(self) -> float:
+        """``spec.beta_low``: the smallest duty factor of the task."""
+        return self.spec.beta_low
+
+    @property
+    def beta_high(self) -> float:
+        """``spec.beta_high``: the largest duty factor of the task."""
+        return self.spec.beta_high
+
+    @property
+    def creeping_threshold(self) -> float:
+        """``spec.creeping_threshold``: ``1 - 1/n``, below it no gait creeps."""
+        return self.spec.creeping_threshold
+
+    @property
+    def reward_kind(self) -> RewardKind:
+        """``spec.reward``."""
+        return self.spec.reward
+
+    @property
+    def margin_floor(self) -> float:
+        """``spec.margin_floor``."""
+        return self.spec.margin_floor
+
+    @property
+    def geometry(self) -> LegGeometry:
+        """``spec.leg_geometry``: the body."""
+        return self.spec.leg_geometry
+
+    @property
+    def full_info(self) -> bool:
+        """``spec.full_info``."""
+        return self.spec.full_info
+
     # ------------------------------------------------------------ contexts
     def sample_beta(self, rng: np.random.Generator) -> float:
         """This episode's duty factor: ``beta``, or a draw from ``beta_range`` rounded to
         float32 (inward) so that the float32 observation is the exact context; never 1
         (no foot lifted: not a gait, see ``creep_env.spec.check_beta``)."""
-        if self.beta_range is None:
-            return self.beta
+        if self.spec.beta_range is None:
+            return self.spec.beta
         # round_inward on one number, without arrays (same float32 rounding and steps)
-        b32 = np.float32(rng.uniform(self.beta_low, self.beta_high))
-        if float(b32) < self.beta_low:
+        b32 = np.float32(rng.uniform(self.spec.beta_low, self.spec.beta_high))
+        if float(b32) < self.spec.beta_low:
             b32 = np.nextafter(b32, np.float32(np.inf))
-        if float(b32) > self.beta_high or b32 >= 1.0:
+        if float(b32) > self.spec.beta_high or b32 >= 1.0:
             b32 = np.nextafter(b32, np.float32(-np.inf))
         return float(b32)
 
     def sample_betas(self, rng: np.random.Generator, size: int) -> NDArray[np.float64]:
         """``size`` duty factors at once (vector environment)."""
-        if self.beta_range is None:
-            return np.full(size, self.beta)
-        return self.round_inward(rng.uniform(self.beta_low, self.beta_high, size))
+        if self.spec.beta_range is None:
+            return np.full(size, self.spec.beta)
+        return self.round_inward(rng.uniform(self.spec.beta_low, self.spec.beta_high, size))
 
     def round_inward(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
         """Round to float32, stepping back inside ``[beta_low, beta_high]`` if needed."""
         b32 = u.astype(np.float32)
-        lo32 = b32.astype(np.float64) < self.beta_low
+        lo32 = b32.astype(np.float64) < self.spec.beta_low
         b32[lo32] = np.nextafter(b32[lo32], np.float32(np.inf))
-        hi32 = (b32.astype(np.float64) > self.beta_high) | (b32 >= 1.0)
+        hi32 = (b32.astype(np.float64) > self.spec.beta_high) | (b32 >= 1.0)
         b32[hi32] = np.nextafter(b32[hi32], np.float32(-np.inf))
         out: NDArray[np.float64] = b32.astype(np.float64)
         return out
@@ -193,25 +251,21 @@ class GaitTask:
     def check_beta(self, value: Any) -> float:
         """A duty factor passed in ``reset(options={"beta": ...})``."""
         b = check_beta(self.spec, value, "options['beta']")
-        if b > self.beta_high:
-            check_geometry(self.geometry, b)
+        if b > self.spec.beta_high:
+            check_geometry(self.spec.leg_geometry, b)
         return b
 
     # --------------------------------------------------------------- optima
     def eq38_fits(self, beta: float) -> bool:
-        """Whether some Eq. 38 crawl (``a >= beta/2``, strokes ``[+-a - beta/2, +-a +
-        beta/2]``) fits the quadruped's workspaces at ``beta`` with symmetric feet (then
-        Table I's ``beta - 3/4`` is this geometry's optimum: no gait beats it, Thm. 7)."""
-        if self.n_legs != 4:
-            return False
-        geo = self.geometry
-        lo_f = max(geo.workspace(1)[0], geo.workspace(2)[0])
-        hi_f = min(geo.workspace(1)[1], geo.workspace(2)[1])
-        lo_h = max(geo.workspace(3)[0], geo.workspace(4)[0])
-        hi_h = min(geo.workspace(3)[1], geo.workspace(4)[1])
-        a_min = max(beta / 2, lo_f + beta / 2, beta / 2 - hi_h)
-        a_max = min(hi_f - beta / 2, -lo_h - beta / 2)
-        return a_min <= a_max + 1e-12
+        """Whether some Eq. 38 crawl (strokes of length ``beta``) fits the quadruped's
+        workspaces at ``beta`` (``creep_env.geometry.eq38_crawl_fits``; then Table I's
+        ``beta - 3/4`` is this geometry's optimum: no gait beats it, Thm. 7)."""
+        return eq38_crawl_fits(self.spec.leg_geometry, beta)
+
+    def _crawl_optimum_holds(self, beta: float) -> bool:
+        """Whether the optimum at ``beta`` (a creeping one) is the crawl's closed form:
+        ``closed_form`` covers every beta up to ``beta_high``, else ask ``eq38_fits``."""
+        return (self.closed_form and beta <= self.spec.beta_high) or self.eq38_fits(beta)
 
     def optimum(self, beta: float) -> float | None:
         """Best minimum longitudinal margin of any regular creeping gait at ``beta``
@@ -220,37 +274,30 @@ class GaitTask:
         return self._optimum_cached(beta)
 
     def _optimum(self, beta: float) -> float | None:
-        value: float | None
-        if not self.creeping_threshold <= beta < 1.0:
-            value = None
-        elif self.closed_form and beta <= self.beta_high:  # eq38_fits(beta_high) covers it
-            value = self._crawl_form[0] * beta + self._crawl_form[1]
-        elif self.eq38_fits(beta):
-            from creep_env.paper import table_i_margin
+        if not self.spec.creeping_threshold <= beta < 1.0:
+            return None
+        if self._crawl_optimum_holds(beta):
+            return crawl_optimum(beta)
+        from creep_env.oracle import best_creeping_gait
 
-            value = table_i_margin("1423", beta)
-        else:
-            from creep_env.oracle import best_creeping_gait
-
-            res = best_creeping_gait(self.n_legs, beta, self.geometry)
-            value = res.margin if res.status == "optimal" else None
-        return value
+        res = best_creeping_gait(self.spec.n_legs, beta, self.spec.leg_geometry)
+        return res.margin if res.status == "optimal" else None
 
     def creeping_gait_exists(self, beta: float) -> bool:
         """Whether some regular creeping gait has a positive minimum longitudinal margin
         at ``beta``: ``optimum(beta) > 0``, decided without ranking every sequence
         (the oracle stops at the first sequence with a positive optimum; only where none
         exists are all ``(n - 1)!`` solved)."""
-        if not self.creeping_threshold <= beta < 1.0:
+        if not self.spec.creeping_threshold <= beta < 1.0:
             return False
-        if (self.closed_form and beta <= self.beta_high) or self.eq38_fits(beta):
+        if self._crawl_optimum_holds(beta):
             value = self.optimum(beta)
             return value is not None and value > 0.0
         from creep_env.enumeration import creeping_sequences
 
         return any(
             (m := self.sequence_optimum(s, beta)) is not None and m > 0.0
-            for s in creeping_sequences(self.n_legs)
+            for s in creeping_sequences(self.spec.n_legs)
         )
 
     def sequence_optimum(self, sequence: str, beta: float) -> float | None:
@@ -260,10 +307,10 @@ class GaitTask:
 
     def _seq_optimum(self, sequence: str, beta: float) -> float | None:
         value: float | None = None
-        if self.creeping_threshold <= beta < 1.0:
+        if self.spec.creeping_threshold <= beta < 1.0:
             from creep_env.oracle import optimise_sequence
 
-            res = optimise_sequence(sequence, beta, self.geometry)
+            res = optimise_sequence(sequence, beta, self.spec.leg_geometry)
             value = res.margin if res.status == "optimal" else None
         return value
 
@@ -275,7 +322,7 @@ class GaitTask:
 
     def _table_i(self, sequence: str, beta: float) -> float | None:
         value: float | None = None
-        if self.n_legs == 4 and 0.75 <= beta < 1.0:
+        if self.spec.n_legs == 4 and 0.75 <= beta < 1.0:
             form = _table_i_forms().get(sequence)
             if form is None:
                 from creep_env.paper import table_i_margin
@@ -288,9 +335,8 @@ class GaitTask:
     def closed_form_optima(self, beta: NDArray[np.float64]) -> NDArray[np.float64]:
         """``optimum`` of each duty factor (``nan`` where it is None) where the closed form
         holds (``closed_form`` and every ``beta <= beta_high``); the caller checks that."""
-        slope, intercept = self._crawl_form
-        ok = (beta >= self.creeping_threshold) & (beta < 1.0)
-        out: NDArray[np.float64] = np.where(ok, slope * beta + intercept, np.nan)
+        ok = (beta >= self.spec.creeping_threshold) & (beta < 1.0)
+        out: NDArray[np.float64] = np.where(ok, crawl_optimum(beta), np.nan)
         return out
 
     # --------------------------------------------------------------- reward
@@ -315,8 +361,10 @@ class GaitTask:
             m_long, up, singular = ordered_gait(action, beta, self.decoder_rows, gait, order)
             if m_long == m_long:  # nan: a non-finite entry, for clean to report
                 seq = _order_sequence(tuple(order.tolist()))
-                gamma, phi = gait[1].tolist(), gait[3].tolist()
-                return self._result(beta, gamma, phi, m_long, None, up <= 1, singular, seq)
+                played = _Played(
+                    beta, gait[1].tolist(), None, gait[3].tolist(), seq, up <= 1, singular
+                )
+                return self._outcome(played, m_long, None)
         enc = self.encoding
         gamma, phi = enc.decode_floats(enc.clean(action), beta)
         return self.evaluate(beta, gamma, enc.delta, phi)
@@ -333,8 +381,8 @@ class GaitTask:
         if self.want_static:
             m_static = min_static_margin(GaitFormula(beta, gamma, delta, phi))
         order = tuple(sorted(range(1, n), key=lambda i: (phi[i], i)))
-        seq = _order_sequence(order)
-        return self._result(beta, gamma, phi, m_long, m_static, up <= 1, singular, seq, list(delta))
+        played = _Played(beta, gamma, list(delta), phi, _order_sequence(order), up <= 1, singular)
+        return self._outcome(played, m_long, m_static)
 
     def _episode_constants(
         self, beta: float
@@ -343,51 +391,59 @@ class GaitTask:
         last duty factor seen (all episodes share one unless beta is drawn)."""
         c = self._episode
         if c is None or c[0] != beta:
+            spec = self.spec
             optimum: float | None
-            if (
-                self.closed_form
-                and self.creeping_threshold <= beta < 1.0
-                and beta <= self.beta_high
-            ):
-                optimum = self._crawl_form[0] * beta + self._crawl_form[1]  # = optimum(beta)
-            elif self.full_info or self.closed_form:
+            covered = self.closed_form and spec.creeping_threshold <= beta <= spec.beta_high
+            if covered and beta < 1.0:
+                optimum = crawl_optimum(beta)  # = optimum(beta), without its cache
+            elif spec.full_info or self.closed_form:
                 optimum = self.optimum(beta)
             else:
                 optimum = None
-            base = (
-                optimum * self.scale
-                if optimum is not None and self.reward_kind != "static"
-                else None
-            )
+            base = optimum * self.scale if optimum is not None and spec.reward != "static" else None
             c = (beta, optimum, base, {})
             self._episode = c
         return c
 
-    def _result(
-        self,
-        beta: float,
-        gamma: list[float],
-        phi: list[float],
-        m_long: float,
-        m_static: float | None,
-        creeping: bool,
-        singular: bool,
-        seq: str,
-        delta: list[float] | None = None,
+    def _reward(
+        self, played: _Played, m_long: float, m_static: float | None
     ) -> tuple[float, dict[str, Any]]:
-        interferes = self.check_interference and self.interferes(beta, gamma, phi)
+        """``(reward, reward_info)`` of a played gait with margins ``m_long`` and
+        ``m_static`` (None: not computed), as Gymnasium's Ant names its reward terms:
+        ``interference`` (Eq. 50-51 violated: infeasible, margins ``-inf``), the
+        margins after it, the ``margin`` rewarded (static, longitudinal or continued)
+        and whether it was ``floored``. ``reward = L * max(margin, margin_floor)``."""
+        spec = self.spec
+        interferes = self.check_interference and self.interferes(
+            played.beta, played.gamma, played.phi
+        )
         if interferes:  # infeasible (Eq. 50-51), as in the oracle
             m_long = -math.inf
             m_static = None if m_static is None else -math.inf
-        margin = m_static if self._static_reward and m_static is not None else m_long
-        if self._continued and margin == -math.inf and not interferes:
+        margin = m_static if spec.reward == "static" and m_static is not None else m_long
+        if spec.reward == "longitudinal_continued" and margin == -math.inf and not interferes:
             from creep_env.continuation import min_longitudinal_margin_continued
 
-            d = self._delta if delta is None else delta
-            margin = min_longitudinal_margin_continued(GaitFormula(beta, gamma, d, phi))
-        floor = self.margin_floor
+            d = self.encoding.delta if played.delta is None else played.delta
+            gait = GaitFormula(played.beta, played.gamma, d, played.phi)
+            margin = min_longitudinal_margin_continued(gait)
+        floor = spec.margin_floor
         floored = not margin >= floor
         reward = (floor if floored else margin) * self.scale
+        return reward, {
+            "interference": interferes,
+            "margin_longitudinal": m_long,
+            "margin_static": m_static,
+            "margin": margin,
+            "floored": floored,
+        }
+
+    def _outcome(
+        self, played: _Played, m_long: float, m_static: float | None
+    ) -> tuple[float, dict[str, Any]]:
+        """Reward and the step's info (see ``CreepingGaitEnv``'s Info) of a played gait."""
+        beta, seq = played.beta, played.sequence
+        reward, terms = self._reward(played, m_long, m_static)
         c = self._episode
         if c is None or c[0] != beta:
             c = self._episode_constants(beta)
@@ -395,22 +451,23 @@ class GaitTask:
         s = per_seq.get(seq)
         if s is None:
             s = per_seq[seq] = self._sequence_info(seq, beta)
+        m_long, m_static = terms["margin_longitudinal"], terms["margin_static"]
         info: dict[str, Any] = {
             "beta": beta,
             "gait": {
-                "beta": [beta] * self.n_legs,
-                "gamma": gamma,
-                "delta": self._delta.copy() if delta is None else delta,
-                "phi": phi,
+                "beta": [beta] * self.spec.n_legs,
+                "gamma": played.gamma,
+                "delta": self.encoding.delta.copy() if played.delta is None else played.delta,
+                "phi": played.phi,
             },
             "sequence": seq,
             "gait_name": s[0],
-            "creeping": creeping,
-            "singular": singular,
-            "interference": interferes,
+            "creeping": played.creeping,
+            "singular": played.singular,
+            "interference": terms["interference"],
             "margin_longitudinal": m_long if _isfinite(m_long) else None,
             "margin_static": None if m_static is None or not _isfinite(m_static) else m_static,
-            "floored": floored,
+            "floored": terms["floored"],
             "optimum": optimum,
             "sequence_optimum": s[2],
             "table_i": s[1],
@@ -427,13 +484,14 @@ class GaitTask:
 
     def _sequence_info(self, seq: str, beta: float) -> _SeqInfo:
         """``(gait_name, table_i, sequence_optimum)`` of a footfall sequence at ``beta``."""
-        form = _table_i_forms().get(seq) if self.n_legs == 4 else None
+        quadruped = self.spec.n_legs == 4
+        form = _table_i_forms().get(seq) if quadruped else None
         return (
-            gait_name(seq) if self.n_legs == 4 else seq,
+            gait_name(seq) if quadruped else seq,
             # = table_i(seq, beta), without its cache (drawn betas rarely repeat)
             form[0] * beta + form[1] if form is not None and 0.75 <= beta < 1.0
             else self.table_i(seq, beta),
-            self.sequence_optimum(seq, beta) if self.full_info else None,
+            self.sequence_optimum(seq, beta) if self.spec.full_info else None,
         )  # fmt: skip
 
     def evaluate_gait(self, gait: GaitFormula) -> tuple[float, dict[str, Any]]:

@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 from creep_env.envs.checks import refuse_non_numeric
 from creep_env.envs.walk_kernel import WalkState
 from creep_env.gait import GaitError, GaitFormula
-from creep_env.geometry import LegGeometry
+from creep_env.geometry import LegGeometry, eq38_crawl_fits
 from creep_env.spec import WalkSpec, arguments_table, with_arguments_table
 
 __all__ = [
@@ -90,15 +90,8 @@ def walk_optimum(beta: float, geometry: LegGeometry) -> tuple[float, float] | No
         return None
     swing = 1.0 - beta
     ws = [geometry.workspace(leg) for leg in (1, 2, 3, 4)]
-    stroke_ub = min(hi - lo for lo, hi in ws)
-    lo_f, hi_f = max(ws[0][0], ws[1][0]), min(ws[0][1], ws[1][1])
-    lo_h, hi_h = max(ws[2][0], ws[3][0]), min(ws[2][1], ws[3][1])
-    s = stroke_ub
-    # Eq. 38 in length units: front strokes [A - s/2, A + s/2], hind [-A - s/2, -A + s/2],
-    # A >= s/2 (Eq. 53, no interference); which A fit the workspaces?
-    a_lo = max(s / 2, lo_f + s / 2, s / 2 - hi_h)
-    a_hi = min(hi_f - s / 2, -lo_h - s / 2)
-    if a_lo > a_hi + 1e-12:
+    s = min(hi - lo for lo, hi in ws)  # the longest stroke every leg can make
+    if not eq38_crawl_fits(geometry, s):  # in length units
         return None
     period = swing + s
     if 1.0 - swing / period < 0.75:  # no creeping gait at this period
