@@ -19,9 +19,10 @@ sampling over the cycle and the plain-Python algorithm it replaced
   ``_phases_sides``); otherwise every left-right pair and the feet on the axis are
   visited. Any gait: singular ones, feet on the axis, ``beta = 1``.
 * **critical instants** (``min_longitudinal_rows`` only, for the usual row of a batch:
-  odd legs on the left, even legs on the right, ``|gamma| < 1e90``, both weights of
-  every left-right pair >= 1e-6, ``guard < beta < 1 - guard`` and events of different
-  legs farther apart than the guard band ``4 tol + 1e-12``): the front margin only falls
+  odd legs on the left, even legs on the right, ``|gamma| < GAMMA_BOUND``, both weights
+  of every left-right pair >= ``MIN_PAIR_WEIGHT``, ``guard < beta < 1 - guard`` and
+  events of different legs farther apart than the guard band ``GUARD_TOLS * tol +
+  GUARD_SLACK``; the named constants say why): the front margin only falls
   while no foot is placed and the rear margin only while none is lifted, so the cycle's
   minimum is the smallest of the n front margins just before the touchdowns and the n
   rear margins just after the lift-offs (the paper's critical times of Eq. 7-22, for
@@ -70,6 +71,29 @@ _F = TypeVar("_F", bound=Callable[..., Any])
 
 _BELOW_ONE = math.nextafter(1.0, 0.0)
 
+GUARD_TOLS = 4.0
+GUARD_SLACK = 1e-12
+"""The critical-instant route needs events of different legs farther apart than
+``GUARD_TOLS * tol + GUARD_SLACK`` (and ``beta`` that far from 0 and 1): closer events
+may be merged by the phase route's ``tol``, and the slack keeps a band at ``tol = 0``."""
+
+GAMMA_BOUND = 1e90
+"""Touchdown positions of the critical-instant route stay below this in magnitude, so a
+margin is never confused with the off-pattern sentinels (``OFF_PATTERN``)."""
+
+MIN_PAIR_WEIGHT = 1e-6
+"""Both weights of every left-right pair (their sum is 1) at least this: a weight times
+``OFF_PATTERN`` stays beyond ``NO_SUPPORT``, and nearly equal lateral offsets (weights
+that cancel badly) go by the phase route."""
+
+OFF_PATTERN = 1e200
+"""x of a foot that is not in the pattern (``-OFF_PATTERN`` for the front margin): so far
+out that it never bounds a cross-section that real feet bound."""
+
+NO_SUPPORT = -1e100
+"""A candidate margin below this came from off-pattern feet only: the pattern does not
+straddle the axis, the margin is ``-inf``."""
+
 CHUNK = 256
 """Rows per chunk of the critical-instant route (its ~10 column buffers stay in L1)."""
 
@@ -115,36 +139,36 @@ def _load_columns(
 def _instants_apply(cols: FloatArray, c: int, tol: float, w: FloatArray, ok: BoolArray) -> None:
     """``ok[r]``: the critical-instant route is exact for row r (see the module); the
     left-right pair weights go to ``w[0]`` (left) and ``w[1]`` (right)."""
-    bt, gt, dt, pt, lt = cols[0], cols[1], cols[2], cols[3], cols[4]
-    n = bt.shape[0]
-    guard = 4.0 * tol + 1e-12
+    betas, gammas, deltas, phis, lifts = cols[0], cols[1], cols[2], cols[3], cols[4]
+    n = betas.shape[0]
+    guard = GUARD_TOLS * tol + GUARD_SLACK
     for r in range(c):
         ok[r] = True
     for j in range(n):
         for r in range(c):
-            b = bt[j, r]
-            side = dt[j, r] > 0.0 if j % 2 == 0 else dt[j, r] < 0.0
-            fits = abs(gt[j, r]) < 1e90 and guard < b and b < 1.0 - guard
+            b = betas[j, r]
+            side = deltas[j, r] > 0.0 if j % 2 == 0 else deltas[j, r] < 0.0
+            fits = abs(gammas[j, r]) < GAMMA_BOUND and guard < b and b < 1.0 - guard
             ok[r] = ok[r] and side and fits
     p = 0
     for li in range(0, n, 2):
         for ri in range(1, n, 2):
             for r in range(c):
-                d_l = dt[li, r]
-                d_r = dt[ri, r]
+                d_l = deltas[li, r]
+                d_r = deltas[ri, r]
                 w_l = -d_r / (d_l - d_r)
                 w_r = d_l / (d_l - d_r)
                 w[0, p, r] = w_l
                 w[1, p, r] = w_r
-                ok[r] = ok[r] and w_l >= 1e-6 and w_r >= 1e-6
+                ok[r] = ok[r] and w_l >= MIN_PAIR_WEIGHT and w_r >= MIN_PAIR_WEIGHT
             p += 1
     for i in range(n):  # circular distances between events of different legs
         for j in range(i + 1, n):
             for r in range(c):
-                f1 = _frac(pt[i, r] - pt[j, r])
-                f2 = _frac(pt[i, r] - lt[j, r])
-                f3 = _frac(lt[i, r] - pt[j, r])
-                f4 = _frac(lt[i, r] - lt[j, r])
+                f1 = _frac(phis[i, r] - phis[j, r])
+                f2 = _frac(phis[i, r] - lifts[j, r])
+                f3 = _frac(lifts[i, r] - phis[j, r])
+                f4 = _frac(lifts[i, r] - lifts[j, r])
                 m12 = min(min(f1, 1.0 - f1), min(f2, 1.0 - f2))
                 m34 = min(min(f3, 1.0 - f3), min(f4, 1.0 - f4))
                 ok[r] = ok[r] and min(m12, m34) > guard
@@ -156,20 +180,20 @@ def _instants_values(
 ) -> None:
     """``best[r]``: smallest front margin just before a touchdown and rear margin just
     after a lift-off of row r (``-inf`` where a pattern does not straddle the axis)."""
-    bt, gt, pt, lt = cols[0], cols[1], cols[3], cols[4]
-    n = bt.shape[0]
+    betas, gammas, phis, lifts = cols[0], cols[1], cols[3], cols[4]
+    n = betas.shape[0]
     for r in range(c):
         best[r] = np.inf
     for e in range(2 * n):
         i = e % n
         front = e < n  # touchdown of leg i (front margin), else its lift-off (rear)
-        off = -1e200 if front else 1e200
+        off = -OFF_PATTERN if front else OFF_PATTERN
         for j in range(n):
             for r in range(c):
-                t = pt[i, r] if front else lt[i, r]
-                u = _frac(t - pt[j, r])
-                on = j != i and u <= bt[j, r]
-                xm[j, r] = gt[j, r] - u if on else off
+                t = phis[i, r] if front else lifts[i, r]
+                u = _frac(t - phis[j, r])
+                on = j != i and u <= betas[j, r]
+                xm[j, r] = gammas[j, r] - u if on else off
         for r in range(c):
             cand[r] = -np.inf if front else np.inf
         p = 0
@@ -181,7 +205,7 @@ def _instants_values(
                 p += 1
         for r in range(c):
             v = cand[r] if front else -cand[r]
-            best[r] = min(best[r], -np.inf if v < -1e100 else v)
+            best[r] = min(best[r], -np.inf if v < NO_SUPPORT else v)
 
 
 @_jit
@@ -466,31 +490,31 @@ def _touchdown_order(a: FloatArray, phi: FloatArray, r: int, order: IntArray, by
 
 @_inline
 def _decode_ordered(
-    a: FloatArray, beta: float, geo: FloatArray, r: int, bt: FloatArray, gt: FloatArray,
-    dt: FloatArray, pt: FloatArray, order: IntArray,
+    a: FloatArray, beta: float, geo: FloatArray, r: int, betas: FloatArray, gammas: FloatArray,
+    deltas: FloatArray, phis: FloatArray, order: IntArray,
 ) -> None:  # fmt: skip
     """``OrderedEncoding.decode_order`` of the cleaned action ``a`` at ``beta``, same
-    operations, into row r of ``bt, gt, dt, pt`` (the gait) and ``order`` (touchdown
+    operations, into row r of ``betas, gammas, deltas, phis`` (the gait) and ``order`` (touchdown
     order, see ``_touchdown_order``); ``geo`` (``(3, n)``) holds the workspaces' rear
     ends ``lo``, their lengths ``span`` and the lateral positions ``delta``."""
     n = geo.shape[1]
-    _touchdown_order(a, pt, r, order, True)
+    _touchdown_order(a, phis, r, order, True)
     air = 1.0 - beta
     free = 1.0 - n * air
     total = 0.0
     for k in range(n):
         total += (a[n - 1 + k] + 1.0) * 0.5
-    pt[r, 0] = 0.0
+    phis[r, 0] = 0.0
     t = 0.0
     for k in range(n - 1):
         w = 1.0 / n if total == 0.0 else ((a[n - 1 + k] + 1.0) * 0.5) / total
         t = t + (air + w * free)
-        pt[r, order[k]] = t if t < 1.0 else _BELOW_ONE
-    _touchdown_order(a, pt, r, order, False)
+        phis[r, order[k]] = t if t < 1.0 else _BELOW_ONE
+    _touchdown_order(a, phis, r, order, False)
     for i in range(n):
-        bt[r, i] = beta
-        gt[r, i] = (geo[0, i] + beta) + (geo[1, i] - beta) * ((a[2 * n - 1 + i] + 1.0) * 0.5)
-        dt[r, i] = geo[2, i]
+        betas[r, i] = beta
+        gammas[r, i] = (geo[0, i] + beta) + (geo[1, i] - beta) * ((a[2 * n - 1 + i] + 1.0) * 0.5)
+        deltas[r, i] = geo[2, i]
 
 
 @_jit
@@ -500,7 +524,7 @@ def _ordered_rows(
 ) -> bool:  # fmt: skip
     """Rows of ``ordered_rows`` (gait: ``(4, B, n)``); False at a non-finite action."""
     n = geo.shape[1]
-    bt, gt, dt, pt = gait[0], gait[1], gait[2], gait[3]
+    betas, gammas, deltas, phis = gait[0], gait[1], gait[2], gait[3]
     a = np.empty(3 * n - 1)
     order = np.empty(n - 1, dtype=np.int64)
     times = np.empty(2 * n)
@@ -509,8 +533,8 @@ def _ordered_rows(
     for r in range(actions.shape[0]):
         if not _clip_action(actions, r, a):
             return False
-        _decode_ordered(a, beta[r], geo, r, bt, gt, dt, pt, order)
-        out[r] = _phases_row(bt, gt, dt, pt, r, tol, times, legs, w_l, w_r)
+        _decode_ordered(a, beta[r], geo, r, betas, gammas, deltas, phis, order)
+        out[r] = _phases_row(betas, gammas, deltas, phis, r, tol, times, legs, w_l, w_r)
         seq[r, 0] = 1
         for k in range(n - 1):
             seq[r, k + 1] = order[k] + 1
@@ -521,12 +545,12 @@ def _ordered_rows(
 def _gait_one(g: FloatArray, tol: float) -> tuple[float, int, bool]:
     """``(margin, max feet up, singular)`` of the gait in the rows of ``g`` (``(4, n)``)."""
     n = g.shape[1]
-    bt, gt, dt, pt = g[0:1], g[1:2], g[2:3], g[3:4]
+    betas, gammas, deltas, phis = g[0:1], g[1:2], g[2:3], g[3:4]
     times = np.empty(2 * n)
     legs = np.empty(2 * n, dtype=np.int64)
-    w_l, w_r = _side_weights(dt, 0)
-    m = _phases_row(bt, gt, dt, pt, 0, tol, times, legs, w_l, w_r)
-    up, singular = _flags(bt, pt, 0, tol, times, legs)
+    w_l, w_r = _side_weights(deltas, 0)
+    m = _phases_row(betas, gammas, deltas, phis, 0, tol, times, legs, w_l, w_r)
+    up, singular = _flags(betas, phis, 0, tol, times, legs)
     return m, up, singular
 
 
