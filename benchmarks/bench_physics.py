@@ -25,9 +25,9 @@ from typing import Any
 
 import numpy as np
 
+from creep_env.envs.mujoco import CreepingGaitMujocoEnv
 from creep_env.paper import eq78_gait
 from creep_env.physics.cases import random_pairs
-from creep_env.physics.env import CreepingGaitMujocoEnv
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.probe import probe, probe_pose
 from creep_env.physics.walk import walk

@@ -56,7 +56,7 @@ def _mujoco_ready() -> bool:
     if importlib.util.find_spec("mujoco") is None:
         return False
     try:
-        importlib.import_module("creep_env.physics.env")
+        importlib.import_module("creep_env.envs.mujoco")
     except Exception:
         return False
     return True
@@ -78,7 +78,7 @@ def test_ids_registered_on_import() -> None:
     spec = gym.spec(ENV_ID)
     assert spec.max_episode_steps is None
     assert spec.vector_entry_point == "creep_env.envs.vector:CreepingGaitVectorEnv"
-    assert gym.spec(MUJOCO_ENV_ID).entry_point == "creep_env.physics.env:CreepingGaitMujocoEnv"
+    assert gym.spec(MUJOCO_ENV_ID).entry_point == "creep_env.envs.mujoco:CreepingGaitMujocoEnv"
 
 
 @pytest.mark.parametrize("env_id", [ENV_ID, f"creep_env:{ENV_ID}"])
@@ -109,7 +109,7 @@ def test_check_env_with_render_modes() -> None:
 @pytest.mark.slow  # ~3 s; test_physics_env checks the MuJoCo env by default
 def test_mujoco_id_check_env() -> None:
     if not _mujoco_ready():
-        pytest.skip("mujoco or creep_env.physics.env not importable")
+        pytest.skip("mujoco or creep_env.envs.mujoco not importable")
     check_env(gym.make(MUJOCO_ENV_ID).unwrapped)
     sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
     sb3_checker.check_env(gym.make(MUJOCO_ENV_ID).unwrapped, warn=True)

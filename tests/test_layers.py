@@ -90,3 +90,19 @@ def test_import_creep_env_registers_before_or_after_gymnasium() -> None:
     check = "print('creep_env/CreepingGait-v0' in gym.registry)"
     assert _run(f"import creep_env, gymnasium as gym; {check}") == "True"
     assert _run(f"import gymnasium as gym, creep_env; {check}") == "True"
+
+
+def test_physics_sits_below_the_environments() -> None:
+    """No module of ``creep_env.physics`` imports an environment (the MuJoCo env is
+    ``creep_env.envs.mujoco``, which imports the physics); only the old import path
+    ``creep_env.physics.env`` forwards to it, lazily."""
+    graph = _import_graph()
+    assert "creep_env.physics.model" in graph["creep_env.envs.mujoco"]
+    for module, deps in graph.items():
+        if module.startswith("creep_env.physics") and module != "creep_env.physics.env":
+            assert not any(d.startswith("creep_env.envs") for d in deps), (module, deps)
+    code = "import sys, creep_env.physics.env\nprint('creep_env.envs.mujoco' in sys.modules)"
+    assert _run(code) == "False"
+    assert _run(
+        "from creep_env.physics.env import CreepingGaitMujocoEnv as E; print(E.__module__)"
+    ) == ("creep_env.envs.mujoco")

@@ -15,9 +15,9 @@ from gymnasium.utils.env_checker import check_env
 
 import creep_env.envs
 from creep_env.envs.encodings import make_encoding
+from creep_env.envs.mujoco import PHYSICAL_REWARDS, CreepingGaitMujocoEnv
 from creep_env.geometry import LegGeometry
 from creep_env.margins import min_static_margin
-from creep_env.physics.env import PHYSICAL_REWARDS, CreepingGaitMujocoEnv
 from creep_env.physics.walk import walk
 from creep_env.spec import REWARD_KINDS
 
@@ -124,7 +124,7 @@ def test_arguments_table_is_the_signature_and_the_spec() -> None:
     import dataclasses
     import inspect
 
-    from creep_env.physics.env import SPEC_EXCLUDED
+    from creep_env.envs.mujoco import SPEC_EXCLUDED
     from creep_env.spec import TaskSpec
 
     doc = CreepingGaitMujocoEnv.__doc__ or ""

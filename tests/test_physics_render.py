@@ -13,9 +13,9 @@ import pytest
 if importlib.util.find_spec("mujoco") is None:
     pytest.skip("the MuJoCo tests need the [physics] extra (mujoco)", allow_module_level=True)
 
+from creep_env.envs.mujoco import CreepingGaitMujocoEnv
 from creep_env.paper import eq78_gait
 from creep_env.physics.cases import GAIT_1324
-from creep_env.physics.env import CreepingGaitMujocoEnv
 from creep_env.physics.model import Machine, MachineSpec
 from creep_env.physics.probe import probe_pose
 from creep_env.physics.render import FrameRenderer, RenderError, record_walk

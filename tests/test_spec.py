@@ -32,8 +32,8 @@ def test_docstring_and_docs_tables_are_the_generated_one() -> None:
 
 def test_mujoco_docstring_table_is_the_generated_one() -> None:
     pytest.importorskip("mujoco")
-    from creep_env.physics.env import ARGUMENTS_TABLE as MJ_TABLE
-    from creep_env.physics.env import CreepingGaitMujocoEnv
+    from creep_env.envs.mujoco import ARGUMENTS_TABLE as MJ_TABLE
+    from creep_env.envs.mujoco import CreepingGaitMujocoEnv
 
     assert _doc_table(CreepingGaitMujocoEnv) == MJ_TABLE
     assert "stride_length" not in MJ_TABLE and "| snap_tol |" in MJ_TABLE

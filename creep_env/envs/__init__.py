@@ -59,7 +59,7 @@ _ENTRY: dict[str, tuple[str, str | None]] = {
     RAW_ENV_ID: (_FORMULA, _VECTOR),
     CONTEXT_ENV_ID: (_FORMULA, _VECTOR),
     HEXAPOD_ENV_ID: (_FORMULA, _VECTOR),
-    MUJOCO_ENV_ID: ("creep_env.physics.env:CreepingGaitMujocoEnv", None),
+    MUJOCO_ENV_ID: ("creep_env.envs.mujoco:CreepingGaitMujocoEnv", None),
 }
 
 ENV_IDS = tuple(_ENTRY)

@@ -1,6 +1,8 @@
 """MuJoCo physics for creep_env: the ideal legged machine (Def. 1), Definition 3 as
-an experiment (``probe``), walking rollouts (``walk``), videos (``render``) and a
-Gymnasium environment scored by the physics (``env``).
+an experiment (``probe``), walking rollouts (``walk``) and videos (``render``). The
+Gymnasium environment scored by the physics is ``creep_env.envs.mujoco`` (above this
+package: physics imports no environment; ``creep_env.physics.env`` is its old import
+path).
 
 This package is the only place that imports MuJoCo; the rest of creep_env works
 without it. Importing it picks a headless OpenGL backend for rendering when none is
