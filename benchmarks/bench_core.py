@@ -25,8 +25,8 @@ from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from creep_env.arrays import FloatArray  # noqa: E402
 from creep_env.batch import (  # noqa: E402
-    FloatArray,
     as_gait_arrays,
     batch_min_longitudinal_margin,
     batch_min_static_margin,

@@ -1,7 +1,8 @@
 """Time of the LP oracle per footfall sequence (a script, not a test).
 
 Run: ``.venv/bin/python benchmarks/bench_oracle.py [--repeat R]``. Each LP is built and
-solved from scratch (the cache of ``optimise_sequence`` is bypassed); the table gives
+solved from scratch (``oracle.clear_cache()`` before every solve; public API only); the
+table gives
 the LP size and the median and worst wall time per sequence, and the time of a cold
 ``rank_sequences`` over every creeping sequence.
 """
@@ -15,9 +16,9 @@ import time
 
 import scipy
 
-from creep_env.enumeration import creeping_sequences, parse_sequence
+from creep_env.enumeration import creeping_sequences
 from creep_env.geometry import LegGeometry
-from creep_env.oracle import _build, _optimise, _rank, rank_sequences
+from creep_env.oracle import clear_cache, optimise_sequence, rank_sequences
 
 CASES: tuple[tuple[int, LegGeometry | None, float, int | None], ...] = (
     (4, None, 0.9, None),
@@ -32,7 +33,6 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=5, help="solves per sequence (default 5)")
     args = parser.parse_args()
-    solve = _optimise.__wrapped__  # the uncached LP
     print(f"LP oracle (scipy {scipy.__version__} HiGHS), {platform.processor() or 'cpu'}")
     print()
     print(
@@ -44,19 +44,19 @@ def main() -> None:
         if sample is not None:
             seqs = seqs[:: max(1, len(seqs) // sample)][:sample]
         per_seq: list[float] = []
+        size: tuple[int, int] | None = None
         for s in seqs:
-            legs = parse_sequence(s, n)
             times = []
             for _ in range(args.repeat):
+                clear_cache()  # the LP from scratch
                 t0 = time.perf_counter()
-                solve(legs, beta, geo)
+                result = optimise_sequence(s, beta, geo)
                 times.append(time.perf_counter() - t0)
             per_seq.append(min(times))
-        lp = _build(parse_sequence(seqs[0], n), beta, geo)
-        shape = f"{lp.A.shape[0]} x {lp.A.shape[1] - 1}"
+            size = size or result.lp_size
+        shape = "-" if size is None else f"{size[0]} x {size[1]}"
         if sample is None:
-            _optimise.cache_clear()
-            _rank.cache_clear()
+            clear_cache()
             t0 = time.perf_counter()
             rank_sequences(n, beta, geo)
             rank = f"{time.perf_counter() - t0:13.3f}"

@@ -46,6 +46,7 @@ __all__ = [
     "OracleResult",
     "StrideResult",
     "best_creeping_gait",
+    "clear_cache",
     "optimise_sequence",
     "optimise_stride",
     "rank_sequences",
@@ -108,6 +109,12 @@ class OracleResult:
     def name(self) -> str:
         """Common name of the sequence ("crawl" for the quadruped's 1423)."""
         return gait_name(self.sequence) if self.n_legs == 4 else self.sequence
+
+    @property
+    def lp_size(self) -> tuple[int, int] | None:
+        """``(constraints, variables)`` of the LP that was solved (strides as the unit);
+        None unless optimal."""
+        return None if self._lp is None else (self._lp.A.shape[0], self._lp.A.shape[1])
 
     def certificate_ok(self, tol: float = 1e-8) -> bool:
         """Check optimality from the LP data: primal and dual feasibility and strong
@@ -378,6 +385,14 @@ def _rank(n_legs: int, beta: float, geometry: LegGeometry | None) -> tuple[Oracl
         _optimise(parse_sequence(s, n_legs), beta, geometry) for s in creeping_sequences(n_legs)
     ]
     return tuple(sorted(results, key=_rank_key))
+
+
+def clear_cache() -> None:
+    """Forget every cached LP and ranking: the next ``optimise_sequence`` /
+    ``rank_sequences`` solves from scratch (benchmarks; the caches hold at most 4096
+    results and 256 rankings)."""
+    _optimise.cache_clear()
+    _rank.cache_clear()
 
 
 def _check_n(n_legs: int) -> int:

@@ -5,6 +5,8 @@ registers the environments."""
 from __future__ import annotations
 
 import ast
+import importlib
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -106,3 +108,45 @@ def test_physics_sits_below_the_environments() -> None:
     assert _run(
         "from creep_env.physics.env import CreepingGaitMujocoEnv as E; print(E.__module__)"
     ) == ("creep_env.envs.mujoco")
+
+
+def test_benchmarks_use_public_names() -> None:
+    """``benchmarks/`` imports only names its project modules export (``__all__``) and
+    reads no private attribute of them, so a refactor of the internals cannot break a
+    measurement silently."""
+    bad: list[str] = []
+    for path in sorted((ROOT / "benchmarks").glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        modules: set[str] = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                if node.module.split(".")[0] not in PACKAGES:
+                    continue
+                exported = getattr(importlib.import_module(node.module), "__all__", None)
+                for alias in node.names:
+                    sub = f"{node.module}.{alias.name}"
+                    if _is_module(sub):
+                        modules.add(alias.asname or alias.name)
+                    elif alias.name.startswith("_") or (
+                        exported is not None and alias.name not in exported
+                    ):
+                        bad.append(f"{path.name}: {sub}")
+            elif isinstance(node, ast.Import):
+                modules.update(a.asname or a.name for a in node.names)
+        for node in ast.walk(tree):
+            if (
+                isinstance(node, ast.Attribute)
+                and node.attr.startswith("_")
+                and not node.attr.startswith("__")
+                and isinstance(node.value, ast.Name)
+                and node.value.id in modules
+            ):
+                bad.append(f"{path.name}: {node.value.id}.{node.attr}")
+    assert not bad, bad
+
+
+def _is_module(name: str) -> bool:
+    try:
+        return importlib.util.find_spec(name) is not None
+    except ModuleNotFoundError:
+        return False

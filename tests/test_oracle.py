@@ -321,3 +321,15 @@ def test_hexapod_best_stride_is_standing_still() -> None:
         values.append(lam * r.margin)
     assert values == sorted(values, reverse=True)
     assert values[0] <= res.absolute_margin + 1e-9
+
+
+def test_clear_cache_and_lp_size() -> None:
+    from creep_env.oracle import clear_cache, optimise_sequence
+
+    first = optimise_sequence("1423", 0.9)
+    assert optimise_sequence("1423", 0.9) is first  # cached
+    clear_cache()
+    again = optimise_sequence("1423", 0.9)
+    assert again is not first and again.margin == first.margin
+    assert first.lp_size == (14, 8)  # 2n variables: gamma_1..4, three phases, the margin
+    assert optimise_sequence("1423", 0.7 + 0.0).lp_size is None  # infeasible: no LP solved
