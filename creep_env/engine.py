@@ -30,9 +30,11 @@ sampling over the cycle and the plain-Python algorithm it replaced
   chunks of ``CHUNK`` in column layout, so the compiler vectorises across gaits.
   ``reference=True`` sends every row by the phase route.
 
-The ordered encoding's decoder (``OrderedEncoding.decode_order``, the same operations)
-is compiled in front of the kernel (``_decode_ordered``), so one environment step is a
-single compiled call.
+The ordered encoding's decoder lives here three times, side by side: the reference
+``ordered_phases`` (plain Python; ``OrderedEncoding.decode_order`` calls it), its numpy
+batch ``ordered_phases_batch`` (``decode_batch``) and the compiled twin
+``_decode_ordered`` in front of the kernel, so one environment step is a single
+compiled call (the twins are tested equal to the reference, bit for bit).
 
 Compilation: the kernels compile on their first call and are cached on disk
 (``cache=True``: in ``__pycache__`` next to this file, or in numba's per-user cache
@@ -62,6 +64,8 @@ __all__ = [
     "min_longitudinal_gait",
     "min_longitudinal_rows",
     "ordered_gait",
+    "ordered_phases",
+    "ordered_phases_batch",
     "ordered_rows",
     "support_margin",
 ]
@@ -488,12 +492,68 @@ def _touchdown_order(a: FloatArray, phi: FloatArray, r: int, order: IntArray, by
         order[kk] = leg
 
 
+# ----------------------------------------------------------- ordered decoder
+# The ordered encoding's timing decoder three times, side by side: the reference (plain
+# Python, ``OrderedEncoding.decode_order``), its numpy batch (``decode_batch``) and the
+# compiled twin inside the step (``_decode_ordered``; it stays in this file because
+# numba's disk cache does not notice changes to a compiled callee in another module).
+# The same operations in the same order, so all three agree bit for bit
+# (tests/test_envs_encodings.py).
+def ordered_phases(
+    acts: Sequence[float], beta: float, n: int
+) -> tuple[list[float], tuple[int, ...]]:
+    """The reference: touchdown phases ``phi`` and touchdown order of a cleaned ordered
+    action (``acts[: n - 1]`` sort keys of legs 2..n, ``acts[n - 1 : 2n - 1]`` gap
+    weights; the placements after them are not read). ``order`` holds the leg indices
+    (0-based) of legs 2..n in ascending key order, ties to the lower leg; gap k is
+    ``(1 - beta) + w_k (1 - n (1 - beta))`` with ``w = (a + 1)/2`` normalised (equal
+    gaps when every weight is 0); a touchdown time that rounds to 1 is the largest
+    float below it."""
+    air = 1.0 - beta
+    free = 1.0 - n * air
+    order = tuple(i for _, i in sorted(zip(acts[: n - 1], range(1, n), strict=True)))
+    raw = [(a + 1.0) * 0.5 for a in acts[n - 1 : 2 * n - 1]]
+    total = 0.0
+    for r in raw:
+        total += r
+    phi = [0.0] * n
+    t = 0.0
+    for k in range(n - 1):
+        w = 1.0 / n if total == 0.0 else raw[k] / total
+        t = t + (air + w * free)
+        phi[order[k]] = t if t < 1.0 else _BELOW_ONE
+    return phi, order
+
+
+def ordered_phases_batch(acts: FloatArray, beta: FloatArray, n: int) -> FloatArray:
+    """``ordered_phases`` of every row of ``acts`` (``(B, >= 2n - 1)``) at its ``beta``
+    (``(B,)``), as numpy operations on columns: ``(B, n)`` phases, bit for bit."""
+    bsz = acts.shape[0]
+    order = np.argsort(acts[:, : n - 1], axis=1, kind="stable") + 1
+    raw = (acts[:, n - 1 : 2 * n - 1] + 1.0) * 0.5
+    total = raw[:, 0].copy()
+    for k in range(1, n):  # left to right, as the reference sums
+        total += raw[:, k]
+    zero = total == 0.0
+    w = raw[:, : n - 1] / np.where(zero, 1.0, total)[:, None]
+    if zero.any():
+        w[zero] = 1.0 / n
+    air = (1.0 - beta)[:, None]
+    free = 1.0 - n * air
+    t = np.cumsum(air + w * free, axis=1)  # sequential: the reference's sums
+    t[t >= 1.0] = _BELOW_ONE
+    phi: FloatArray = np.zeros((bsz, n))
+    np.put_along_axis(phi, order, t, axis=1)
+    return phi
+
+
 @_inline
 def _decode_ordered(
     a: FloatArray, beta: float, geo: FloatArray, r: int, betas: FloatArray, gammas: FloatArray,
     deltas: FloatArray, phis: FloatArray, order: IntArray,
 ) -> None:  # fmt: skip
-    """``OrderedEncoding.decode_order`` of the cleaned action ``a`` at ``beta``, same
+    """The compiled twin of ``ordered_phases`` (with the placements of
+    ``OrderedEncoding.decode_order``) for the cleaned action ``a`` at ``beta``, same
     operations, into row r of ``betas, gammas, deltas, phis`` (the gait) and ``order`` (touchdown
     order, see ``_touchdown_order``); ``geo`` (``(3, n)``) holds the workspaces' rear
     ends ``lo``, their lengths ``span`` and the lateral positions ``delta``."""

@@ -288,3 +288,38 @@ def test_raw_decode_properties(action: list[float], beta: float) -> None:
         assert min(abs(got - want), 1 - abs(got - want)) <= 4 * enc.snap_tol + 1e-12
     *_, p = enc.decode_batch(np.array([action], dtype=np.float32), beta)
     assert tuple(p[0]) == gait.phi
+
+
+@pytest.mark.parametrize("n_legs", [4, 6, 8])
+def test_ordered_decoder_twins_equal_the_reference(n_legs: int) -> None:
+    """``creep_env.engine``'s ordered decoder three times: the numpy batch
+    (``ordered_phases_batch``) and the compiled twin inside the step (``ordered_gait``)
+    equal the reference ``ordered_phases`` bit for bit, ties of keys, all-zero weights
+    and touchdown times that round to 1 included."""
+    from creep_env.engine import ordered_gait, ordered_phases, ordered_phases_batch
+
+    enc = make_encoding("ordered", n_legs)
+    rng = np.random.default_rng(n_legs)
+    bsz = 400
+    acts = rng.uniform(-1.0, 1.0, (bsz, enc.dim))
+    beta = rng.uniform(1 - 1 / n_legs, 1.0, bsz)
+    acts[::5, 0] = acts[::5, 1]  # tied keys
+    acts[1::7, n_legs - 1 : 2 * n_legs - 1] = -1.0  # every weight 0: equal gaps
+    beta[2::9] = np.nextafter(1.0, 0.0)  # no swing, last gap 0: touchdowns round to 1
+    acts[2::9, 2 * n_legs - 2] = -1.0
+    acts[3::11, : n_legs - 1] = 1.0  # every key on the face
+    batch = ordered_phases_batch(acts, beta, n_legs)
+    rows = np.array([enc.placement_lo, enc.placement_span, enc.delta])
+    gait = np.zeros((4, n_legs))
+    order = np.zeros(n_legs - 1, dtype=np.int64)
+    clamped = 0
+    for k in range(bsz):
+        phi, by_key = ordered_phases(acts[k].tolist(), float(beta[k]), n_legs)
+        assert batch[k].tolist() == phi, k
+        ordered_gait(np.ascontiguousarray(acts[k]), float(beta[k]), rows, gait, order)
+        assert gait[3].tolist() == phi, k
+        assert gait[1].tolist() == enc.decode_order(acts[k].tolist(), float(beta[k]))[0]
+        if len(set(phi)) == n_legs:  # the compiled order is by (phi, leg): equal here
+            assert tuple(order.tolist()) == by_key
+        clamped += phi.count(np.nextafter(1.0, 0.0)) > 0
+    assert clamped > 0

@@ -69,6 +69,7 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from creep_env.arrays import BoolArray, FloatArray, GaitArrays
+from creep_env.engine import ordered_phases, ordered_phases_batch
 from creep_env.envs.checks import refuse_non_numeric
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
@@ -91,7 +92,6 @@ __all__ = [
 ]
 
 
-_BELOW_ONE = math.nextafter(1.0, 0.0)
 _isfinite = math.isfinite
 
 
@@ -357,42 +357,14 @@ class OrderedEncoding(Encoding):
     ) -> tuple[list[float], list[float], tuple[int, ...]]:
         """``(gamma, phi, order)`` from a cleaned action: ``order`` holds the leg indices
         (0-based) of legs 2..n in ascending key order; ``decode_floats`` is its first two
-        entries. (The environments' step runs ``creep_env.engine``'s compiled decoder,
-        the same operations.)"""
-        n = self.n_legs
-        air = 1.0 - beta
-        free = 1.0 - n * air
-        order = tuple(i for _, i in sorted(zip(acts[: n - 1], range(1, n), strict=True)))
-        raw = [(a + 1.0) * 0.5 for a in acts[n - 1 : 2 * n - 1]]
-        total = 0.0
-        for r in raw:
-            total += r
-        phi = [0.0] * n
-        t = 0.0
-        for k in range(n - 1):
-            w = 1.0 / n if total == 0.0 else raw[k] / total
-            t = t + (air + w * free)
-            phi[order[k]] = t if t < 1.0 else _BELOW_ONE
-        return self._gamma(acts[2 * n - 1 :], beta), phi, order
+        entries. The timing is ``creep_env.engine.ordered_phases``, the reference of the
+        numpy batch and of the compiled decoder of the environments' step."""
+        phi, order = ordered_phases(acts, beta, self.n_legs)
+        return self._gamma(acts[2 * self.n_legs - 1 :], beta), phi, order
 
     def _decode_arrays(self, acts: FloatArray, beta: FloatArray) -> tuple[FloatArray, FloatArray]:
         n = self.n_legs
-        bsz = acts.shape[0]
-        order = np.argsort(acts[:, : n - 1], axis=1, kind="stable") + 1
-        raw = (acts[:, n - 1 : 2 * n - 1] + 1.0) * 0.5
-        total = raw[:, 0].copy()
-        for k in range(1, n):  # left to right, as the single decoder sums
-            total += raw[:, k]
-        zero = total == 0.0
-        w = raw[:, : n - 1] / np.where(zero, 1.0, total)[:, None]
-        if zero.any():
-            w[zero] = 1.0 / n
-        air = (1.0 - beta)[:, None]
-        free = 1.0 - n * air
-        t = np.cumsum(air + w * free, axis=1)  # sequential: the single decoder's sums
-        t[t >= 1.0] = _BELOW_ONE
-        phi = np.zeros((bsz, n))
-        np.put_along_axis(phi, order, t, axis=1)
+        phi = ordered_phases_batch(acts, beta, n)
         return self._gamma_batch(acts[:, 2 * n - 1 :], beta), phi
 
     def encode(self, gait: GaitFormula) -> NDArray[np.float32]:
