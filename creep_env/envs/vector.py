@@ -48,7 +48,9 @@ callers may keep and modify them.
 Randomness: one generator (``self.np_random``, seeded by ``reset(seed=...)``) draws all
 N contexts at once, so the contexts are not those of N single environments seeded
 ``seed + i``; the rewards of the same ``(beta, action)`` pairs are the same as the single
-environment's (bit for bit on the default path, else to 1e-12).
+environment's (bit for bit on the default path, else to 1e-12). ``get_state()`` /
+``set_state()`` hold the pending contexts and the generator, so a checkpoint restores
+the env exactly without touching private attributes; the env pickles at any point.
 """
 
 from __future__ import annotations

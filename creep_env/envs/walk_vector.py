@@ -183,7 +183,7 @@ class CreepingGaitWalkVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float3
         obs = st.obs.copy()
         info: dict[str, Any] = {"leg": st.leg.copy(), "time": st.t.copy()}
         if next_step:
-            self._pending = done
+            self._pending = done.copy()  # the caller may write to the returned flags
             if final is not None:  # the ended rows show their end, not the new start
                 obs[done] = st.fin_obs[done]
                 info["leg"][done] = 0
