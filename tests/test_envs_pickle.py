@@ -6,6 +6,7 @@ vector envs' ``get_state`` / ``set_state`` put a copy on the same course."""
 from __future__ import annotations
 
 import math
+import os
 import pickle
 from collections.abc import Callable
 from typing import Any
@@ -116,9 +117,16 @@ def test_env_round_trips_after_render(render_mode: str) -> None:
 @pytest.mark.physics
 def test_mujoco_env_round_trips_after_a_step_and_a_render() -> None:
     pytest.importorskip("mujoco")
+    from creep_env.physics.render import RenderError
+
     env = gym.make(MUJOCO_ENV_ID, render_mode="rgb_array", width=64, height=48)
     _bring_to(env, "step")
-    env.render()  # the renderer (an OpenGL context) is left out of the pickle
+    try:
+        env.render()  # the renderer (an OpenGL context) is left out of the pickle
+    except RenderError as exc:
+        if os.environ.get("CI"):
+            raise  # CI installs libegl1 / libosmesa6: rendering must work there
+        pytest.skip(f"no headless OpenGL backend here: {exc}")
     for dumps in PICKLERS.values():
         copy = pickle.loads(dumps(env))
         expected = _drive(env, np.random.default_rng(2), 1)
