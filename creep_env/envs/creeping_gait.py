@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Any, NamedTuple, SupportsFloat, TypeVar
+from typing import Any, SupportsFloat, TypeVar
 
 import gymnasium as gym
 import numpy as np
@@ -72,17 +72,12 @@ def crawl_optimum(beta: _B) -> _B:
     return out
 
 
-class _Played(NamedTuple):
-    """A decoded gait as the step reports it (lists), with its flags."""
-
-    beta: float
-    gamma: list[float]
-    delta: list[float] | None
-    """None: the encoding's lateral positions (copied into the info)."""
-    phi: list[float]
-    sequence: str
-    creeping: bool
-    singular: bool
+_GaitLists = tuple[float, list[float], list[float] | None, list[float]]
+"""A decoded regular gait as the info reports it: ``(beta, gamma, delta, phi)``, delta
+None for the encoding's lateral positions (copied into the info). A plain tuple: the
+step builds one per call."""
+_Flags = tuple[str, bool, bool]
+"""``(sequence, creeping, singular)`` of a decoded gait."""
 
 
 _CACHE_SIZE = 65536
@@ -361,10 +356,8 @@ class GaitTask:
             m_long, up, singular = ordered_gait(action, beta, self.decoder_rows, gait, order)
             if m_long == m_long:  # nan: a non-finite entry, for clean to report
                 seq = _order_sequence(tuple(order.tolist()))
-                played = _Played(
-                    beta, gait[1].tolist(), None, gait[3].tolist(), seq, up <= 1, singular
-                )
-                return self._outcome(played, m_long, None)
+                lists = (beta, gait[1].tolist(), None, gait[3].tolist())
+                return self._outcome(lists, (seq, up <= 1, singular), m_long, None)
         enc = self.encoding
         gamma, phi = enc.decode_floats(enc.clean(action), beta)
         return self.evaluate(beta, gamma, enc.delta, phi)
@@ -381,8 +374,8 @@ class GaitTask:
         if self.want_static:
             m_static = min_static_margin(GaitFormula(beta, gamma, delta, phi))
         order = tuple(sorted(range(1, n), key=lambda i: (phi[i], i)))
-        played = _Played(beta, gamma, list(delta), phi, _order_sequence(order), up <= 1, singular)
-        return self._outcome(played, m_long, m_static)
+        flags = (_order_sequence(order), up <= 1, singular)
+        return self._outcome((beta, gamma, list(delta), phi), flags, m_long, m_static)
 
     def _episode_constants(
         self, beta: float
@@ -406,27 +399,26 @@ class GaitTask:
         return c
 
     def _reward(
-        self, played: _Played, m_long: float, m_static: float | None
+        self, gait: _GaitLists, m_long: float, m_static: float | None
     ) -> tuple[float, dict[str, Any]]:
-        """``(reward, reward_info)`` of a played gait with margins ``m_long`` and
+        """``(reward, reward_info)`` of a decoded gait with margins ``m_long`` and
         ``m_static`` (None: not computed), as Gymnasium's Ant names its reward terms:
         ``interference`` (Eq. 50-51 violated: infeasible, margins ``-inf``), the
         margins after it, the ``margin`` rewarded (static, longitudinal or continued)
         and whether it was ``floored``. ``reward = L * max(margin, margin_floor)``."""
         spec = self.spec
-        interferes = self.check_interference and self.interferes(
-            played.beta, played.gamma, played.phi
-        )
+        beta, gamma, delta, phi = gait
+        interferes = self.check_interference and self.interferes(beta, gamma, phi)
         if interferes:  # infeasible (Eq. 50-51), as in the oracle
             m_long = -math.inf
             m_static = None if m_static is None else -math.inf
-        margin = m_static if spec.reward == "static" and m_static is not None else m_long
-        if spec.reward == "longitudinal_continued" and margin == -math.inf and not interferes:
+        kind = spec.reward
+        margin = m_static if kind == "static" and m_static is not None else m_long
+        if kind == "longitudinal_continued" and margin == -math.inf and not interferes:
             from creep_env.continuation import min_longitudinal_margin_continued
 
-            d = self.encoding.delta if played.delta is None else played.delta
-            gait = GaitFormula(played.beta, played.gamma, d, played.phi)
-            margin = min_longitudinal_margin_continued(gait)
+            d = self.encoding.delta if delta is None else delta
+            margin = min_longitudinal_margin_continued(GaitFormula(beta, gamma, d, phi))
         floor = spec.margin_floor
         floored = not margin >= floor
         reward = (floor if floored else margin) * self.scale
@@ -439,11 +431,12 @@ class GaitTask:
         }
 
     def _outcome(
-        self, played: _Played, m_long: float, m_static: float | None
+        self, gait: _GaitLists, flags: _Flags, m_long: float, m_static: float | None
     ) -> tuple[float, dict[str, Any]]:
-        """Reward and the step's info (see ``CreepingGaitEnv``'s Info) of a played gait."""
-        beta, seq = played.beta, played.sequence
-        reward, terms = self._reward(played, m_long, m_static)
+        """Reward and the step's info (see ``CreepingGaitEnv``'s Info) of a decoded gait."""
+        beta, gamma, delta, phi = gait
+        seq, creeping, singular = flags
+        reward, terms = self._reward(gait, m_long, m_static)
         c = self._episode
         if c is None or c[0] != beta:
             c = self._episode_constants(beta)
@@ -456,14 +449,14 @@ class GaitTask:
             "beta": beta,
             "gait": {
                 "beta": [beta] * self.spec.n_legs,
-                "gamma": played.gamma,
-                "delta": self.encoding.delta.copy() if played.delta is None else played.delta,
-                "phi": played.phi,
+                "gamma": gamma,
+                "delta": self.encoding.delta.copy() if delta is None else delta,
+                "phi": phi,
             },
             "sequence": seq,
             "gait_name": s[0],
-            "creeping": played.creeping,
-            "singular": played.singular,
+            "creeping": creeping,
+            "singular": singular,
             "interference": terms["interference"],
             "margin_longitudinal": m_long if _isfinite(m_long) else None,
             "margin_static": None if m_static is None or not _isfinite(m_static) else m_static,
@@ -673,8 +666,8 @@ class CreepingGaitEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         task = self.task
         if options and "beta" in options:
             beta = task.check_beta(options["beta"])
-        elif task.beta_range is None:
-            beta = task.beta
+        elif task.spec.beta_range is None:
+            beta = task.spec.beta
         else:
             beta = task.sample_beta(self.np_random)
         if beta != self._beta:
