@@ -33,9 +33,10 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from creep_env.envs.checks import refuse_non_numeric
 from creep_env.envs.walk_kernel import WalkState
 from creep_env.gait import EVENT_TOL, GaitError, GaitFormula
-from creep_env.geometry import LegGeometry, regular_min_clearance
+from creep_env.geometry import LegGeometry, eq38_crawl_fits, regular_min_clearance
 from creep_env.spec import WalkSpec, arguments_table, with_arguments_table
 
 __all__ = [
@@ -90,15 +91,8 @@ def walk_optimum(beta: float, geometry: LegGeometry) -> tuple[float, float] | No
         return None
     swing = 1.0 - beta
     ws = [geometry.workspace(leg) for leg in (1, 2, 3, 4)]
-    stroke_ub = min(hi - lo for lo, hi in ws)
-    lo_f, hi_f = max(ws[0][0], ws[1][0]), min(ws[0][1], ws[1][1])
-    lo_h, hi_h = max(ws[2][0], ws[3][0]), min(ws[2][1], ws[3][1])
-    s = stroke_ub
-    # Eq. 38 in length units: front strokes [A - s/2, A + s/2], hind [-A - s/2, -A + s/2],
-    # A >= s/2 (Eq. 53, no interference); which A fit the workspaces?
-    a_lo = max(s / 2, lo_f + s / 2, s / 2 - hi_h)
-    a_hi = min(hi_f - s / 2, -lo_h - s / 2)
-    if a_lo > a_hi + 1e-12:
+    s = min(hi - lo for lo, hi in ws)  # the longest stroke every leg can make
+    if not eq38_crawl_fits(geometry, s):  # in length units
         return None
     period = swing + s
     if 1.0 - swing / period < 0.75:  # no creeping gait at this period
@@ -392,15 +386,29 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         self._n = self.task.n_legs
         self.state = WalkState(self.task, 1, record=True)
         """The machine: one row of the compiled step (``walk_kernel``)."""
+        self._bind_views()
+        self._row = np.zeros(1, dtype=np.intp)
+        self._act = np.zeros((1, 2))
+        self._done = True
+
+    _VIEWS = ("p", "down", "lift_x", "target", "land_t", "lift_t", "td_t")
+
+    def _bind_views(self) -> None:
         st = self.state
         self.p, self.down = st.p[0], st.down[0]
         self.lift_x, self.target = st.lift_x[0], st.target[0]
         """Supporting foot: its anchor (x = p - t) and lift-off point; every foot: where
         it lands after its next (or current) swing (views of the state's row)."""
         self.land_t, self.lift_t, self.td_t = st.land_t[0], st.lift_t[0], st.td_t[0]
-        self._row = np.zeros(1, dtype=np.intp)
-        self._act = np.zeros((1, 2))
-        self._done = True
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The env without its views of the state's row (pickle would copy them apart
+        from the state); ``__setstate__`` binds them again."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._bind_views()
 
     # ------------------------------------------------------------ reset / state
     @property
@@ -483,6 +491,7 @@ class CreepingGaitWalkEnv(gym.Env[ObsArray, NDArray[np.float32]]):
         """The deciding leg's lift-off point and landing spot; walk to the next touchdown."""
         if self._done:
             raise gym.error.ResetNeeded("the episode is over: call reset()")
+        refuse_non_numeric(action)
         try:
             a0, a1 = action.tolist() if isinstance(action, np.ndarray) else action
             a0, a1 = float(a0), float(a1)
