@@ -45,13 +45,16 @@ __all__ = [
     "OffPolicyConfig",
     "PPOConfig",
     "RestartsConfig",
+    "applies",
     "apply_overrides",
+    "check_applicable",
     "check_runnable",
     "config_from_dict",
     "config_to_dict",
     "dump_config",
     "load_config",
     "parse_override",
+    "translate_legacy",
 ]
 
 
@@ -169,9 +172,6 @@ class PPOConfig:
     net_arch: list[int] = _f([64, 64], "Hidden layer sizes of the policy and value nets.", ge=1)  # noqa: RUF009  (a field() with docs)
     activation: Literal["tanh", "relu"] = _f("tanh", "Hidden activation.")
     ortho_init: bool = _f(True, "Orthogonal initialisation (SB3 default).")
-    reward_scale: float = _f(
-        1.0, "Rewards are multiplied by this for learning (evaluation is unscaled).", gt=0.0
-    )
     target_kl: float | None = _f(None, "Stop an update early past this KL (null: never).", gt=0.0)
     use_sde: bool = _f(False, "State-dependent exploration (gSDE) instead of a fixed Gaussian.")
     sde_sample_freq: int = _f(
@@ -180,11 +180,6 @@ class PPOConfig:
     squash_output: bool = _f(False, "gSDE only: squash actions with tanh (else clipped).")
     bounded_mean: bool = _f(
         False, "The Gaussian's mean is tanh-bounded to [-1, 1] (samples still clipped)."
-    )
-    scale_obs: bool = _f(
-        False,
-        "Contextual runs: the nets see beta mapped affinely from env.beta_range to [-1, 1] "
-        "(a features extractor saved with the model).",
     )
 
 
@@ -411,19 +406,7 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
     origin = typing.get_origin(tp)
     bad = _Bad(path, source, tp, value)
     if origin in (typing.Union, types.UnionType):
-        args = typing.get_args(tp)
-        if value is None:
-            if type(None) in args:
-                return None
-            raise bad
-        for arg in args:
-            if arg is type(None):
-                continue
-            try:
-                return _convert(value, arg, path, source)
-            except ConfigError:
-                continue
-        raise bad
+        return _convert_union(value, tp, bad, path, source)
     if origin is Literal:
         if value in typing.get_args(tp) and isinstance(value, str | int):
             return value
@@ -432,31 +415,54 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
         if not isinstance(value, Mapping):
             raise bad
         return _build(tp, value, path, source)
-    if origin is list:
-        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-            raise bad
-        (item,) = typing.get_args(tp)
-        return [_convert(v, item, f"{path}[{i}]", source) for i, v in enumerate(value)]
-    if origin is tuple:
-        items = typing.get_args(tp)
-        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-            raise bad
-        if len(value) != len(items):
-            raise ConfigError(
-                f"{_where(path, source)}: expected {len(items)} values, got {len(value)}"
-            )
-        return tuple(
-            _convert(v, t, f"{path}[{i}]", source)
-            for i, (v, t) in enumerate(zip(value, items, strict=True))
-        )
+    if origin in (list, tuple):
+        return _convert_sequence(value, tp, bad, path, source)
     if origin is dict:
         if not isinstance(value, Mapping) or not all(isinstance(k, str) for k in value):
             raise bad
         for k, v in value.items():  # env.kwargs: plain YAML scalars and short lists only
             _check_plain(v, f"{path}.{k}", source)
         return dict(value)
-    if tp is bool:
-        if isinstance(value, bool):
+    return _convert_scalar(value, tp, bad, path, source)
+
+
+def _convert_union(value: Any, tp: Any, bad: ConfigError, path: str, source: str) -> Any:
+    """``X | None`` and other unions: the first member type that takes ``value``."""
+    args = typing.get_args(tp)
+    if value is None:
+        if type(None) in args:
+            return None
+        raise bad
+    for arg in args:
+        if arg is type(None):
+            continue
+        try:
+            return _convert(value, arg, path, source)
+        except ConfigError:
+            continue
+    raise bad
+
+
+def _convert_sequence(value: Any, tp: Any, bad: ConfigError, path: str, source: str) -> Any:
+    """``list[X]`` (any length) and ``tuple[X, Y, ...]`` (that many values)."""
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence):
+        raise bad
+    if typing.get_origin(tp) is list:
+        (item,) = typing.get_args(tp)
+        return [_convert(v, item, f"{path}[{i}]", source) for i, v in enumerate(value)]
+    items = typing.get_args(tp)
+    if len(value) != len(items):
+        raise ConfigError(f"{_where(path, source)}: expected {len(items)} values, got {len(value)}")
+    return tuple(
+        _convert(v, t, f"{path}[{i}]", source)
+        for i, (v, t) in enumerate(zip(value, items, strict=True))
+    )
+
+
+def _convert_scalar(value: Any, tp: Any, bad: ConfigError, path: str, source: str) -> Any:
+    """``bool`` (only true/false), ``int`` (integral numbers), ``float`` and ``str``."""
+    if tp is bool or tp is str:
+        if isinstance(value, tp):
             return value
         raise bad
     if tp is int:
@@ -469,10 +475,6 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
         if num is None:
             raise bad
         return num
-    if tp is str:
-        if isinstance(value, str):
-            return value
-        raise bad
     raise ConfigError(f"{_where(path, source)}: unsupported type {tp!r}")  # pragma: no cover
 
 
@@ -610,6 +612,7 @@ hidden names), at most 100 characters."""
 
 
 def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
+    """The rules between keys that the type and range checks cannot see."""
     env = cfg.env
     if (env.beta is None) == (env.beta_range is None):
         raise ConfigError(
@@ -618,6 +621,23 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         )
     _check_env(cfg, source)
     _check_eval_betas(cfg, source)
+    _check_on_policy(cfg, source)
+    _check_extensions(cfg, source)
+    if not _NAME_RE.match(cfg.name):
+        raise ConfigError(
+            f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
+            "(not starting with a dot; it names the run folder runs/NAME)"
+        )
+    _check_restarts(cfg, source)
+    if cfg.contextual and cfg.algo in ("random", "cma"):
+        raise ConfigError(
+            f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
+            "fixed env.beta, not env.beta_range"
+        )
+
+
+def _check_on_policy(cfg: ExperimentConfig, source: str) -> None:
+    """PPO's rollout and minibatches, and gSDE's squashing."""
     rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
     if cfg.algo == "ppo" and rollout % cfg.ppo.batch_size:
         raise ConfigError(
@@ -631,57 +651,130 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
             f"{_where('ppo.squash_output', source)}: needs ppo.use_sde: true (SB3 squashes "
             "only gSDE policies)"
         )
-    if cfg.ppo.bounded_mean and cfg.ppo.use_sde:
+
+
+def _check_extensions(cfg: ExperimentConfig, source: str) -> None:
+    """The options of ``agents.extensions``: what each needs."""
+    p = cfg.ppo
+    if p.bounded_mean and p.use_sde:
         raise ConfigError(
             f"{_where('ppo.bounded_mean', source)}: is for the plain Gaussian policy, not "
             "with ppo.use_sde: true"
         )
-    if cfg.ppo.lr_schedule == "std" and cfg.ppo.log_std_final is None:
+    if p.lr_schedule == "std" and p.log_std_final is None:
         raise ConfigError(
             f"{_where('ppo.lr_schedule', source)}: 'std' follows the exploration schedule; "
             "set ppo.log_std_final"
         )
-    if cfg.ppo.log_std_anneal_start > 0.0 and cfg.ppo.log_std_final is None:
+    if p.log_std_anneal_start > 0.0 and p.log_std_final is None:
         raise ConfigError(
             f"{_where('ppo.log_std_anneal_start', source)}: starts the exploration "
             "schedule; set ppo.log_std_final"
         )
-    if cfg.ppo.discount_per_time and not cfg.walking:
+    if p.discount_per_time and not cfg.walking:
         raise ConfigError(
             f"{_where('ppo.discount_per_time', source)}: needs an env that reports the "
             f"time between decisions ({WALK_ENV_ID}), not {cfg.env.id}"
         )
-    if cfg.ppo.vf_learning_rate is not None and cfg.algo != "ppo":
+    if p.vf_learning_rate is not None and cfg.algo != "ppo":
         raise ConfigError(
             f"{_where('ppo.vf_learning_rate', source)}: a separate value-net step size is "
             f"for algo: ppo, not {cfg.algo}"
         )
-    if cfg.ppo.scale_obs and (env.beta_range is None or cfg.walking):
-        raise ConfigError(
-            f"{_where('ppo.scale_obs', source)}: maps env.beta_range onto [-1, 1]; it needs "
-            "a contextual creep_env/CreepingGait-v0 (env.beta_range set)"
-        )
-    if cfg.ppo.scale_obs and cfg.algo not in ("ppo", "a2c"):
-        raise ConfigError(
-            f"{_where('ppo.scale_obs', source)}: is a policy option of algo: ppo and a2c, "
-            f"not {cfg.algo}"
-        )
-    if cfg.ppo.log_std_final is not None and cfg.ppo.use_sde:
+    if p.log_std_final is not None and p.use_sde:
         raise ConfigError(
             f"{_where('ppo.log_std_final', source)}: the schedule is for the plain Gaussian "
             "policy; set ppo.use_sde: false or ppo.log_std_final: null"
         )
-    if not _NAME_RE.match(cfg.name):
-        raise ConfigError(
-            f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
-            "(not starting with a dot; it names the run folder runs/NAME)"
-        )
-    _check_restarts(cfg, source)
-    if cfg.contextual and cfg.algo in ("random", "cma"):
-        raise ConfigError(
-            f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
-            "fixed env.beta, not env.beta_range"
-        )
+
+
+SECTION_ALGOS: dict[str, tuple[str, ...]] = {
+    "ppo": ("ppo", "a2c"),
+    "offpolicy": OFF_POLICY_ALGOS,
+    "baseline": ("random", "cma"),
+}
+"""The algorithms that read each algorithm section."""
+OWN_KEYS: dict[str, tuple[str, ...]] = {
+    **dict.fromkeys(
+        ("ppo.n_envs", "ppo.lr_schedule", "ppo.net_arch", "ppo.activation", "ppo.log_std_init"),
+        ("ppo", "a2c"),
+    ),
+    **dict.fromkeys(("ppo.ortho_init", "ppo.squash_output", "ppo.bounded_mean"), ("ppo", "a2c")),
+    **dict.fromkeys(
+        ("ppo.log_std_final", "ppo.log_std_anneal_start", "ppo.discount_per_time"), ("ppo", "a2c")
+    ),
+    **dict.fromkeys(("ppo.vf_learning_rate", "ppo.vf_lr_schedule"), ("ppo",)),
+    **dict.fromkeys(
+        ("offpolicy.n_envs", "offpolicy.net_arch", "offpolicy.activation", "offpolicy.lr_schedule"),
+        OFF_POLICY_ALGOS,
+    ),
+    "offpolicy.action_noise": ("td3",),
+    "baseline.batch_size": ("random",),
+    "baseline.cma_popsize": ("cma",),
+    "baseline.cma_sigma0": ("cma",),
+}
+"""Keys of the algorithm sections that are not SB3 keywords (run settings, policy
+keywords, extensions), with the algorithms they apply to; every other key of ``ppo``
+and ``offpolicy`` is an SB3 keyword, checked against the algorithm's signature."""
+
+
+def _sb3_keywords(algo: str) -> frozenset[str] | None:
+    """The keyword names of SB3's class of ``algo`` (None: SB3 is not installed)."""
+    import inspect
+
+    try:
+        import stable_baselines3 as sb3
+    except ModuleNotFoundError:  # pragma: no cover - baselines-only installs
+        return None
+    return frozenset(inspect.signature(getattr(sb3, algo.upper())).parameters)
+
+
+def applies(algo: str, dotted: str) -> bool:
+    """Whether the algorithm-section key ``section.key`` is read by ``algo``."""
+    section, _, key = dotted.partition(".")
+    if algo not in SECTION_ALGOS.get(section, (algo,)):
+        return False
+    if not key or dotted in OWN_KEYS or section not in ("ppo", "offpolicy"):
+        return algo in OWN_KEYS.get(dotted, (algo,))
+    names = _sb3_keywords(algo)
+    return names is None or key in names
+
+
+def check_applicable(
+    data: Mapping[str, Any], algo: str, source: str, *, reused: bool = False
+) -> None:
+    """Refuse a key of an algorithm section in ``data`` (a config file with its
+    overrides) that ``algo`` does not read: never ignored silently. ``reused``: the
+    algorithm was overridden (``creep baseline random --config ppo.yaml`` runs a
+    baseline on a PPO config's env and budget), so the sections of the file's own
+    algorithm that ``algo`` does not read are passed over; keys of a section it reads
+    are still checked."""
+    for section in SECTION_ALGOS:
+        block = data.get(section)
+        if block is None:
+            continue
+        if not applies(algo, section):
+            if reused:
+                continue
+            raise ConfigError(
+                f"{_where(section, source)}: algo: {algo} does not read the {section} section "
+                f"(it is for {', '.join(SECTION_ALGOS[section])})"
+            )
+        if not isinstance(block, Mapping):
+            continue  # the type check names it
+        for key in block:
+            if not applies(algo, f"{section}.{key}"):
+                raise ConfigError(
+                    f"{_where(f'{section}.{key}', source)}: does not apply to algo: {algo} "
+                    f"({_why_not(algo, section, str(key))})"
+                )
+
+
+def _why_not(algo: str, section: str, key: str) -> str:
+    dotted = f"{section}.{key}"
+    if dotted in OWN_KEYS:
+        return f"it is for {', '.join(OWN_KEYS[dotted])}"
+    return f"not a keyword of stable_baselines3.{algo.upper()}"
 
 
 def _check_restarts(cfg: ExperimentConfig, source: str) -> None:
@@ -707,10 +800,48 @@ def _check_restarts(cfg: ExperimentConfig, source: str) -> None:
         )
 
 
+REMOVED_KEYS: dict[str, Any] = {"ppo.scale_obs": False, "ppo.reward_scale": 1.0}
+"""Keys of configs written before issue 22 that no longer exist, with the value under
+which the old config means what the current one does (the run folders of that time
+recorded every key, at its default where unused)."""
+
+
+def translate_legacy(data: Mapping[str, Any], source: str = "<config>") -> dict[str, Any]:
+    """A config of an old run folder (its ``config.yaml``) in today's schema: the
+    sections and keys its algorithm does not read dropped (the old code recorded them
+    all), and the keys of ``REMOVED_KEYS`` dropped where they hold their neutral value
+    (a removed option that was used is a ``ConfigError``)."""
+    out = dict(data)
+    if all(isinstance(out.get(s), Mapping) for s in (*SECTION_ALGOS, "restarts")):
+        # every section: the config.yaml of a run folder written before issue 22, which
+        # recorded the sections its algorithm does not read (at their defaults)
+        algo = str(out.get("algo", ExperimentConfig.algo))
+        for section in SECTION_ALGOS:
+            if not applies(algo, section):
+                del out[section]
+            else:
+                block = out[section]
+                out[section] = {k: v for k, v in block.items() if applies(algo, f"{section}.{k}")}
+    for dotted, neutral in REMOVED_KEYS.items():
+        section, key = dotted.split(".")
+        block = out.get(section)
+        if not isinstance(block, Mapping) or key not in block:
+            continue
+        if block[key] != neutral:
+            raise ConfigError(
+                f"{_where(dotted, source)}: this option was removed (issue 22: no maintained "
+                f"config used it); only its neutral value {neutral!r} is read"
+            )
+        out[section] = {k: v for k, v in block.items() if k != key}
+    return out
+
+
 def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> ExperimentConfig:
-    """Build and check an ``ExperimentConfig`` from a (YAML-loaded) mapping."""
+    """Build and check an ``ExperimentConfig`` from a (YAML-loaded) mapping (a config of
+    an old run folder is translated first, ``translate_legacy``)."""
     if not isinstance(data, Mapping):
         raise ConfigError(f"{source}: the top level must be a mapping of keys, got {data!r}")
+    data = translate_legacy(data, source)
     env = data.get("env")
     if isinstance(env, Mapping) and env.get("beta_range") is not None and "beta" not in env:
         # a contextual config need not write ``beta: null``
@@ -721,8 +852,9 @@ def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> Exper
 
 
 def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
-    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON. A walking
-    config has no ``env.encoding`` (the walking env has none)."""
+    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON: the
+    sections and keys its algorithm reads (``applies``; a run folder's config.yaml
+    records what was used). A walking config has no ``env.encoding``."""
 
     def plain(v: Any) -> Any:
         if isinstance(v, tuple | list):
@@ -734,6 +866,13 @@ def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
     out = {k: plain(v) for k, v in dataclasses.asdict(cfg).items()}
     if cfg.walking:
         del out["env"]["encoding"]
+    for section in SECTION_ALGOS:  # record the sections (and keys) the run used
+        if not applies(cfg.algo, section):
+            del out[section]
+            continue
+        out[section] = {
+            k: v for k, v in out[section].items() if applies(cfg.algo, f"{section}.{k}")
+        }
     return out
 
 
@@ -848,6 +987,7 @@ def load_config(
             f"{path}: empty config (it sets no key); write the keys of the experiment, "
             "see configs/ and docs/agents.md"
         )
+    file_algo = data.get("algo", ExperimentConfig.algo)
     if overrides:
         if isinstance(overrides, Mapping):
             ov = dict(overrides)
@@ -857,7 +997,9 @@ def load_config(
         source = f"{path} (with --set {', '.join(ov)})"
     else:
         source = str(path)
+    data = translate_legacy(data, source)
     cfg = config_from_dict(data, source)
+    check_applicable(data, cfg.algo, source, reused=file_algo != cfg.algo)
     if config_to_dict(cfg) == config_to_dict(ExperimentConfig()):
         raise ConfigError(
             f"{source}: every key has its default value; write the keys of the experiment "

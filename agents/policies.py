@@ -1,5 +1,5 @@
-"""Policy options of PPO and A2C: the Gaussian's mean bounded to the unit box, and the
-observation scaled to [-1, 1].
+"""A policy option of PPO and A2C: the Gaussian's mean bounded to the unit box
+(``agents.extensions.bounded_mean``).
 
 SB3's Gaussian policy is unsquashed and its samples are clipped to the action box. A
 mean that has moved several standard deviations past a face of the box gives clipped
@@ -13,27 +13,17 @@ the mean stays in ``[-1, 1]``, at most half of the samples of a coordinate are c
 to one face, and the deterministic action (the mean) is a point of the box. The
 samples are the same Gaussian around that mean, clipped as before; nothing else
 changes (same initialisation: a mean of ``tanh(0) = 0``).
-
-``ScaledObs`` (``ppo.scale_obs: true``) is the features extractor of a contextual run:
-the observation ``[beta]`` lies in ``env.beta_range``, e.g. ``[0.76, 0.98]``, a sliver of
-the first layer's input range, and every hidden unit sees ``w beta`` with an offset 8
-times its variation. The extractor maps the range affinely onto ``[-1, 1]`` (as a
-hand-set observation normalisation) before the policy and value nets; it has no
-parameters and is saved with the model, so ``PPO.load`` and ``creep evaluate`` feed it
-the raw ``[beta]`` as before.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 import torch
 from stable_baselines3.common.distributions import DiagGaussianDistribution, Distribution
 from stable_baselines3.common.policies import ActorCriticPolicy
-from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 
-__all__ = ["BoundedMeanPolicy", "ScaledObs"]
+__all__ = ["BoundedMeanPolicy"]
 
 
 class BoundedMeanPolicy(ActorCriticPolicy):
@@ -48,18 +38,3 @@ class BoundedMeanPolicy(ActorCriticPolicy):
         mean_actions = torch.tanh(self.action_net(latent_pi))
         assert isinstance(self.action_dist, DiagGaussianDistribution)
         return self.action_dist.proba_distribution(mean_actions, self.log_std)
-
-
-class ScaledObs(BaseFeaturesExtractor):
-    """Features ``2 (obs - low) / (high - low) - 1``: ``[low, high]`` onto ``[-1, 1]``."""
-
-    def __init__(self, observation_space: gym.spaces.Box, low: float, high: float) -> None:
-        if not high > low:
-            raise ValueError(f"ScaledObs needs low < high, got [{low}, {high}]")
-        super().__init__(observation_space, int(observation_space.shape[0]))
-        self.low = float(low)
-        self.high = float(high)
-
-    def forward(self, observations: torch.Tensor) -> torch.Tensor:
-        flat = observations.flatten(start_dim=1).float()
-        return 2.0 * (flat - self.low) / (self.high - self.low) - 1.0

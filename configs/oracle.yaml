@@ -7,7 +7,5 @@ total_steps: 81_920
 env:
   beta: 0.9
   encoding: ordered
-baseline:
-  batch_size: 256
 log:
   eval_every: 2048

@@ -63,7 +63,7 @@ def test_creep_baseline_refuses_a_walking_config(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     cfg = tmp_path / "walk.yaml"
-    cfg.write_text(yaml.safe_dump({**TINY_WALK, "algo": "random"}), encoding="utf-8")
+    cfg.write_text(yaml.safe_dump(TINY_WALK), encoding="utf-8")
     assert main(["baseline", "random", "--config", str(cfg), "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "results/walk/baselines.py" in err

@@ -290,3 +290,15 @@ if __name__ == "__main__":
     if sys.argv[1:2] != ["--record"]:
         raise SystemExit("usage: python tests/test_fingerprints.py --record [NAME ...]")
     _record(sys.argv[2:] or list(CASES))
+
+
+@pytest.mark.parametrize("path", _params())
+def test_recorded_config_yaml_still_loads(path: Path, tmp_path: Path) -> None:
+    """The config.yaml the recording code wrote (the old schema) loads, and means the
+    config that the fingerprint's command resolves to today."""
+    from agents.config import config_to_dict, load_config
+
+    want = json.loads(path.read_text(encoding="utf-8"))
+    old = tmp_path / "config.yaml"
+    old.write_text(want["config_yaml"], encoding="utf-8")
+    assert config_to_dict(load_config(old))["name"]

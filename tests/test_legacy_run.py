@@ -27,3 +27,11 @@ def test_legacy_run_compares(tmp_path: Path) -> None:
     shutil.copytree(LEGACY, run)
     assert main(["compare", str(tmp_path / "ppo"), "--out", str(tmp_path / "cmp")]) == 0
     assert any((tmp_path / "cmp").iterdir())
+
+
+def test_legacy_config_loads_as_a_config_file() -> None:
+    from agents.config import config_to_dict, load_config
+
+    cfg = load_config(LEGACY / "config.yaml")  # every section recorded, unused ones too
+    assert cfg.algo == "ppo" and cfg.ppo.net_arch == [8]
+    assert "offpolicy" not in config_to_dict(cfg)

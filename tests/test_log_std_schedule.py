@@ -37,7 +37,7 @@ def test_schedule_values_and_config_checks(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from agents.config import load_config
-    from agents.train import scheduled_log_std
+    from agents.extensions.exploration import scheduled_log_std
 
     cfg = load_config(schedule_config(tmp_path))
     assert scheduled_log_std(cfg, 0) == -1.0
@@ -96,15 +96,18 @@ def test_lr_schedule_std_follows_the_exploration_std(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from agents.config import load_config
-    from agents.train import _log_std_span, _schedule
+    from agents.extensions import Clock
+    from agents.extensions.exploration import ExplorationSchedule
 
     cfg = load_config(
         schedule_config(tmp_path, **{"ppo.lr_schedule": "std", "ppo.learning_rate": 1e-3})
     )
-    lr = _schedule(cfg.ppo.learning_rate, cfg.ppo.lr_schedule, _log_std_span(cfg.ppo))
-    for remaining in (1.0, 0.5, 0.0):  # SB3's progress_remaining
-        std_ratio = math.exp(-4.0 * (1.0 - remaining))  # std / initial std, log std -1 -> -5
-        assert lr(remaining) == pytest.approx(1e-3 * std_ratio)
+    clock = Clock(cfg.total_steps)
+    lr = ExplorationSchedule(cfg, clock).learning_rate()
+    for fraction in (0.0, 0.5, 1.0):  # of the horizon, on the run's clock
+        clock.steps = int(fraction * cfg.total_steps)
+        std_ratio = math.exp(-4.0 * fraction)  # std / initial std, log std -1 -> -5
+        assert lr(0.123) == pytest.approx(1e-3 * std_ratio)  # SB3's own progress is ignored
 
     bad = schedule_config(tmp_path, **{"ppo.lr_schedule": "std", "ppo.log_std_final": None})
     assert main(["train", "--config", str(bad), "--out", str(tmp_path / "r"), "--quiet"]) == 2

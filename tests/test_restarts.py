@@ -45,7 +45,7 @@ def _gaits(run: Path) -> list[dict]:  # type: ignore[type-arg]
 
 
 def test_candidate_seeds_are_distinct_and_reproducible() -> None:
-    from agents.train import candidate_config, candidate_seeds
+    from agents.restarts import candidate_config, candidate_seeds
 
     restarts = {"candidates": 4, "select_at": 256}
     cfg = config_from_dict({"restarts": restarts, "seed": 7})
@@ -81,7 +81,7 @@ def test_restarts_are_for_trained_algorithms() -> None:
 
 @pytest.mark.train
 def test_the_best_candidate_is_kept_and_trained_as_its_own_run(tmp_path: Path) -> None:
-    from agents.train import candidate_config
+    from agents.restarts import candidate_config
 
     cfg_path = _config(tmp_path)
     run = tmp_path / "run"
@@ -169,7 +169,7 @@ def test_a_killed_restarts_run_resumes_at_every_stage(tmp_path: Path) -> None:
 
 @pytest.mark.train
 def test_on_the_budget_schedule_the_kept_candidate_is_its_run_cut_short(tmp_path: Path) -> None:
-    from agents.train import candidate_config, kept_steps
+    from agents.restarts import candidate_config, kept_steps
 
     cfg_path = _config(tmp_path, **{"restarts.schedule": "budget"})
     run = tmp_path / "run"

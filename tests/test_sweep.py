@@ -29,7 +29,10 @@ from creep_env.cli import main
 def base(name: str, algo: str) -> str:
     """The sweep's base config: the tiny one without a seed or discounting settings."""
     changes: dict[str, Any] = {"name": name, "algo": algo, "seed": None, "total_steps": 256}
-    changes |= {"ppo.gamma": None, "ppo.gae_lambda": None, "baseline.batch_size": 64}
+    if algo == "random":  # a config holds the sections its algorithm reads
+        changes |= {"ppo": None, "baseline.batch_size": 64}
+    else:
+        changes |= {"ppo.gamma": None, "ppo.gae_lambda": None}
     return tiny_yaml({**changes, "log.checkpoint_every": 0})
 
 

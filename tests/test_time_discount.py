@@ -126,7 +126,7 @@ def test_the_walking_adapter_reports_the_time_between_decisions() -> None:
 
 
 def test_config_checks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from agents.train import scheduled_log_std
+    from agents.extensions.exploration import scheduled_log_std
 
     p = tmp_path / "walk.yaml"
     p.write_text(yaml.safe_dump(TINY_WALK), encoding="utf-8")
@@ -136,12 +136,13 @@ def test_config_checks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert scheduled_log_std(cfg, 768, np.array([-1.0, -2.0])).tolist() == [-2.5, -3.0]
     assert scheduled_log_std(cfg, 5000, -1.0) == -4.0
 
-    from agents.train import LateStdLR
+    from agents.extensions import Clock
+    from agents.extensions.exploration import ExplorationSchedule, LateStdLR
 
-    state: dict[str, object] = {}
-    lr = LateStdLR(1e-3, cfg, state)
+    schedule = ExplorationSchedule(cfg, Clock(cfg.total_steps))
+    lr = LateStdLR(1e-3, cfg, schedule)
     assert lr(1.0) == lr(0.5) == lr(0.0) == 1e-3  # the schedule has not started yet
-    state["anneal_from"] = np.array([-1.0, -2.0])  # geometric mean of the stds: e^-1.5
+    schedule.load_state_dict({"anneal_from": [-1.0, -2.0]})  # geometric mean of the stds: e^-1.5
     assert lr(0.75) == 1e-3
     assert lr(0.25) == pytest.approx(1e-3 * math.exp((-4.0 + 1.5) * 0.5))
     assert lr(0.0) == pytest.approx(1e-3 * math.exp(-4.0 + 1.5))

@@ -1,5 +1,6 @@
 # Leaderboard (results/benchmark/): A2C (stable-baselines3), 32,768 env steps per run;
-# the ppo section's rollout and network settings (A2C uses one gradient step per rollout).
+# the ppo section's rollout and network settings (A2C takes one gradient step per rollout:
+# no batch_size, n_epochs, clip_range or target_kl).
 #   creep train --config configs/benchmark/a2c.yaml --seed 0
 name: a2c
 algo: a2c
@@ -11,7 +12,6 @@ env:
 ppo:
   n_envs: 64
   n_steps: 4
-  batch_size: 256
   learning_rate: 3.0e-3
   lr_schedule: linear
   gamma: 0.0

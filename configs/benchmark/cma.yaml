@@ -8,8 +8,6 @@ total_steps: 32_768
 env:
   beta: 0.9
   encoding: ordered
-baseline:
-  batch_size: 256
 log:
   eval_every: 2048
 eval:

@@ -23,7 +23,8 @@ import torch
 from stable_baselines3 import PPO
 
 from agents.config import load_config
-from agents.train import make_vec_env, scheduled_log_std
+from agents.extensions.exploration import scheduled_log_std
+from agents.train import make_vec_env
 
 N = 512
 

@@ -1,0 +1,246 @@
+"""The run's SB3 callbacks, one job each, composed with ``CallbackList`` by
+``agents.train``: the clock of the schedules, the learning curve, exact checkpoints,
+and the progress display. They share no mutable dict: the checkpoint and progress
+callbacks read the curve callback's public attributes.
+
+The learning curve stays our own CSV writer rather than SB3's
+``logger.configure(folder, ["csv", ...])``: progress.csv's columns and its
+resume-truncation are read by ``creep compare`` and the committed results, and SB3's
+CSV writer rewrites columns as keys appear; the metrics also go to SB3's logger, so
+TensorBoard shows them next to SB3's own.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from agents.checkpoints import save_checkpoint
+from agents.extensions import Clock, Extension
+from agents.runs import ProgressLog
+
+__all__ = [
+    "CheckpointCallback",
+    "ClockCallback",
+    "CurveCallback",
+    "ProgressCallback",
+    "WallClock",
+    "next_multiple",
+]
+
+CurvePoint = Callable[[Any, Any], dict[str, Any]]
+"""``(model, training venv) -> row`` without env_steps, wall_time, train_reward_mean."""
+
+
+def next_multiple(steps: int, every: int) -> int:
+    """The first multiple of ``every`` after ``steps``."""
+    return (steps // every + 1) * every
+
+
+class WallClock:
+    """Seconds of training, counting those of the runs this one resumes."""
+
+    def __init__(self, offset: float = 0.0) -> None:
+        self.offset, self.t0 = offset, time.perf_counter()
+
+    def seconds(self) -> float:
+        """Seconds so far."""
+        return float(self.offset + time.perf_counter() - self.t0)
+
+
+class ClockCallback(BaseCallback):
+    """Keeps the schedules' ``Clock`` at the model's step count (SB3 reads the step size
+    in ``train()``, after ``on_rollout_end``)."""
+
+    def __init__(self, clock: Clock) -> None:
+        super().__init__()
+        self.clock = clock
+
+    def _on_training_start(self) -> None:
+        self.clock.steps = self.num_timesteps
+
+    def _on_rollout_end(self) -> None:
+        self.clock.steps = self.num_timesteps
+
+    def _on_step(self) -> bool:
+        return True
+
+
+class CurveCallback(BaseCallback):
+    """The learning curve: a row at step 0, at the first rollout boundary past every
+    ``eval_every`` steps and at the end, appended to progress.csv and recorded to SB3's
+    logger (``curve/*``, and ``rollout/ep_rew_mean`` where SB3 has no episode record)."""
+
+    def __init__(
+        self,
+        log: ProgressLog,
+        point: CurvePoint,
+        eval_every: int,
+        wall: WallClock,
+        first_success: tuple[int, float] | None = None,
+    ) -> None:
+        super().__init__()
+        self.log, self.point, self.eval_every, self.wall = log, point, eval_every, wall
+        self.first_success = first_success
+        """``(env steps, seconds)`` of the first row that succeeded."""
+        self.last_row: dict[str, Any] | None = None
+        self.rows_logged = 0
+        self._reward_sum, self._reward_count = 0.0, 0
+
+    def _on_training_start(self) -> None:
+        self.next_eval = next_multiple(self.num_timesteps, self.eval_every)
+        if self.num_timesteps == 0:
+            self._log_row()
+
+    def _on_step(self) -> bool:
+        rewards = self.locals["rewards"]
+        self._reward_sum += float(np.sum(rewards, dtype=np.float64))
+        self._reward_count += len(rewards)
+        return True
+
+    def _on_rollout_start(self) -> None:
+        if self.num_timesteps >= self.next_eval:
+            self._log_row()
+            self.next_eval = next_multiple(self.num_timesteps, self.eval_every)
+
+    def _on_training_end(self) -> None:
+        self._log_row()
+
+    def _take_reward_mean(self) -> float:
+        n = self._reward_count
+        mean = self._reward_sum / n if n else math.nan
+        self._reward_sum, self._reward_count = 0.0, 0
+        return mean
+
+    def _log_row(self) -> None:
+        mean = self._take_reward_mean()
+        row = self.point(self.model, self.training_env)
+        row.update(env_steps=self.num_timesteps, wall_time=round(self.wall.seconds(), 3))
+        row["train_reward_mean"] = "" if math.isnan(mean) else mean
+        self.log.append(row)
+        self.last_row, self.rows_logged = row, self.rows_logged + 1
+        if row["success"] and self.first_success is None:
+            self.first_success = (self.num_timesteps, self.wall.seconds())
+        self._record(row, mean)
+
+    def _record(self, row: dict[str, Any], reward_mean: float) -> None:
+        for key in ("margin_mean", "ratio_min", "success"):
+            self.logger.record(f"curve/{key}", float(row[key]))
+        if not math.isnan(reward_mean):
+            self.logger.record("curve/episode_return", reward_mean)
+        self.logger.dump(self.num_timesteps)
+
+
+class CheckpointCallback(BaseCallback):
+    """Exact checkpoints at the first rollout boundary past every ``every`` steps (0:
+    none) and where the run stops before its ``horizon``: the model, the generators,
+    the environment's state, the next observation and the extensions' states."""
+
+    def __init__(
+        self,
+        ckdir: Path,
+        every: int,
+        horizon: int,
+        curve: CurveCallback,
+        extensions: list[Extension],
+    ) -> None:
+        super().__init__()
+        self.ckdir, self.every, self.horizon = ckdir, every, horizon
+        self.curve, self.extensions = curve, extensions
+
+    def _on_training_start(self) -> None:
+        every = self.every
+        self.next_ckpt: float = next_multiple(self.num_timesteps, every) if every else math.inf
+
+    def _on_rollout_start(self) -> None:
+        if self.num_timesteps >= self.next_ckpt:
+            self.save()
+            self.next_ckpt = next_multiple(self.num_timesteps, self.every)
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_training_end(self) -> None:
+        if self.num_timesteps < self.horizon:  # stopped early: resumable from here
+            self.save()
+
+    def save(self) -> None:
+        """Write checkpoint ``step_<num_timesteps>``."""
+        import torch
+
+        inner: Any = getattr(self.training_env.unwrapped, "venv")  # noqa: B009  (our adapters)
+        aux = {
+            "torch_rng": torch.get_rng_state(),
+            "numpy_rng": np.random.get_state(),  # noqa: NPY002  (SB3 shuffles with it)
+            "env_rng": inner.np_random.bit_generator.state,
+            "env_state": inner.get_state(),
+            "last_obs": self.model._last_obs,
+            "last_episode_starts": self.model._last_episode_starts,
+            "extensions": {e.name: e.state_dict() for e in self.extensions},
+        }
+        log = self.curve.log
+        log.sync()
+        meta = {
+            "wall_time": self.curve.wall.seconds(),
+            "first_success": self.curve.first_success,
+            "progress_rows": log.rows,
+            "last_row": self.curve.last_row,
+        }
+        save_checkpoint(self.ckdir, self.num_timesteps, self.model, aux, meta)
+
+
+class ProgressCallback(BaseCallback):
+    """A progress bar on a terminal; elsewhere (a log file, a cluster job) one plain
+    line per learning-curve row on stderr. Nothing with ``quiet``."""
+
+    def __init__(self, name: str, total: int, curve: CurveCallback, quiet: bool) -> None:
+        super().__init__()
+        self.name, self.total, self.curve, self.quiet = name, total, curve, quiet
+        self.tty = sys.stderr.isatty()
+
+    def _on_training_start(self) -> None:
+        from tqdm import tqdm
+
+        self.bar = tqdm(
+            total=self.total,
+            initial=self.num_timesteps,
+            unit="step",
+            desc=self.name,
+            disable=self.quiet or not self.tty,
+            dynamic_ncols=True,
+        )
+        self.shown = 0
+        self._show()
+
+    def _on_step(self) -> bool:
+        self.bar.update(self.training_env.num_envs)
+        return True
+
+    def _on_rollout_start(self) -> None:
+        self._show()
+
+    def _on_training_end(self) -> None:
+        self._show()
+        self.bar.close()
+
+    def _show(self) -> None:
+        row = self.curve.last_row
+        if row is None or self.curve.rows_logged == self.shown:
+            return
+        self.shown = self.curve.rows_logged
+        self.bar.set_postfix(ratio=f"{row['ratio_min']:.3f}", seq=row["sequences"])
+        if not self.quiet and not self.tty:
+            ok = "yes" if row["success"] else "no"
+            print(
+                f"{self.name}: {row['env_steps']:,} env steps, {row['wall_time']:.1f} s, "
+                f"margin / optimum {row['ratio_min']:.4f}, success {ok}",
+                file=sys.stderr,
+                flush=True,
+            )
