@@ -117,11 +117,14 @@ class EnvConfig:
 
 @dataclass
 class PPOConfig:
-    """Hyperparameters of stable-baselines3 PPO (names as in SB3 where they exist).
+    """Hyperparameters of stable-baselines3 PPO and A2C (names as in SB3 where they
+    exist; A2C refuses the PPO-only ones), and the options of ``agents.extensions``.
 
-    Episodes last one step (a contextual bandit), so ``gamma`` and ``gae_lambda`` only
-    decide how the value baseline enters the advantage; with one-step episodes the
-    return is the reward whatever their values.
+    On the gait-formula env episodes last one step (a contextual bandit): the return is
+    the reward, and ``gamma`` and ``gae_lambda`` only decide how much of the value
+    estimate enters the advantage (the configs use 0). On the walking env episodes
+    have many decisions and both are the usual discount and GAE weight
+    (``configs/ppo_walk.yaml``).
     """
 
     n_envs: int = _f(64, "Environments stepped together (one vector env).", ge=1)
@@ -143,13 +146,24 @@ class PPOConfig:
     vf_lr_schedule: Literal["constant", "linear"] = _f(
         "linear", "With vf_learning_rate: 'constant', or 'linear' decay to 0 over total_steps."
     )
-    gamma: float = _f(0.99, "Discount (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    gamma: float = _f(
+        0.99,
+        "Discount per step (per unit of env time with discount_per_time); one-step "
+        "episodes: how much of the value estimate enters the advantage.",
+        ge=0.0,
+        le=1.0,
+    )
     discount_per_time: bool = _f(
         False,
         "Semi-Markov discount: gamma per unit of env time, gamma ** dt between decisions "
         "dt apart (the env reports info['dt']; agents.time_discount). False: per step.",
     )
-    gae_lambda: float = _f(0.95, "GAE lambda (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    gae_lambda: float = _f(
+        0.95,
+        "GAE lambda (one-step episodes: as gamma, only the value estimate's share).",
+        ge=0.0,
+        le=1.0,
+    )
     clip_range: float = _f(0.2, "PPO ratio clip.", gt=0.0)
     ent_coef: float = _f(0.0, "Entropy bonus coefficient.", ge=0.0)
     vf_coef: float = _f(0.5, "Value loss coefficient.", ge=0.0)

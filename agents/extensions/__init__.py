@@ -115,16 +115,19 @@ def build_extensions(cfg: ExperimentConfig, clock: Clock) -> list[Extension]:
 
 def option_table() -> str:
     """The Markdown table of every extension's options (docs/agents.md embeds it)."""
-    from agents.config import PPOConfig
+    from agents.config import OWN_KEYS, PPOConfig
     from agents.extensions import bounded_mean, exploration, time_discount, value_lr
 
     docs = {f.name: f for f in dataclasses.fields(PPOConfig)}
-    lines = ["| option | extension | default | meaning |", "|---|---|---|---|"]
+    lines = ["| option | extension | algo | default | meaning |", "|---|---|---|---|---|"]
     for module in (exploration, time_discount, value_lr, bounded_mean):
         ext = module.EXTENSION
         for key in ext.options:
             f = docs[key.split(".", 1)[1]]
             default = "null" if f.default is None else str(f.default).lower()
             doc = " ".join(str(f.metadata["doc"]).split()).replace("|", "\\|")
-            lines.append(f"| `{key}` | `agents.extensions.{ext.name}` | `{default}` | {doc} |")
+            algos = ", ".join(OWN_KEYS[key])
+            lines.append(
+                f"| `{key}` | `agents.extensions.{ext.name}` | {algos} | `{default}` | {doc} |"
+            )
     return "\n".join(lines) + "\n"

@@ -82,11 +82,8 @@ class ExplorationSchedule(Extension):
     """The schedule's state (the late schedule's origin), its step size and its callback."""
 
     name: ClassVar[str] = "exploration"
-    options: ClassVar[tuple[str, ...]] = (
-        "ppo.log_std_final",
-        "ppo.log_std_anneal_start",
-        "ppo.lr_schedule",
-    )
+    options: ClassVar[tuple[str, ...]] = ("ppo.log_std_final", "ppo.log_std_anneal_start")
+    """And ``ppo.lr_schedule: std``, a value of a general key."""
 
     def __init__(self, cfg: ExperimentConfig, clock: Clock) -> None:
         self.cfg, self.clock = cfg, clock
