@@ -21,6 +21,7 @@ The oracle needs no environment steps: at every evaluation beta it solves the LP
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -64,6 +65,11 @@ class _Search:
         self.first_success: tuple[int, float] | None = None
         self.reward_sum = 0.0
         self.reward_n = 0
+        self.logger: Any = None
+        if cfg.log.tensorboard:  # the learning-curve metrics, as `creep train` logs them
+            from agents.callbacks import tensorboard_logger
+
+            self.logger = tensorboard_logger(run_dir / "tb" / f"{cfg.algo.upper()}_1", 0)
         import sys
 
         self.bar = tqdm(
@@ -106,6 +112,11 @@ class _Search:
             wall_time=round(wall, 3),
             train_reward_mean=self.reward_sum / self.reward_n if self.reward_n else "",
         )
+        if self.logger is not None:
+            from agents.callbacks import record_curve
+
+            mean = self.reward_sum / self.reward_n if self.reward_n else math.nan
+            record_curve(self.logger, row, mean, self.steps)
         self.reward_sum, self.reward_n = 0.0, 0
         self.log.append(row)
         if row["success"] and self.first_success is None:
@@ -234,6 +245,8 @@ def _run_baseline_locked(
     else:  # pragma: no cover - the config's Literal type rules it out
         raise RunError(f"unknown baseline {cfg.algo!r}")
     search.bar.close()
+    if search.logger is not None:
+        search.logger.close()
     assert search.best_action is not None
     atomic_write_json(
         run / "best_action.json",

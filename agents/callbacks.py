@@ -27,16 +27,59 @@ from agents.extensions import Clock, Extension
 from agents.runs import ProgressLog
 
 __all__ = [
+    "CURVE_METRICS",
     "CheckpointCallback",
     "ClockCallback",
     "CurveCallback",
     "ProgressCallback",
     "WallClock",
     "next_multiple",
+    "record_curve",
+    "tensorboard_logger",
 ]
 
 CurvePoint = Callable[[Any, Any], dict[str, Any]]
 """``(model, training venv) -> row`` without env_steps, wall_time, train_reward_mean."""
+
+
+CURVE_METRICS = ("margin_mean", "ratio_min", "success")
+"""The learning-curve columns also recorded to SB3's logger (as ``curve/<name>``)."""
+
+
+def record_curve(logger: Any, row: dict[str, Any], reward_mean: float, steps: int) -> None:
+    """Record one learning-curve row to an SB3 ``Logger`` and write it at ``steps``:
+    ``curve/*`` and the mean training return since the last row (one-step episodes:
+    the mean reward; the walking env's step rewards)."""
+    for key in CURVE_METRICS:
+        logger.record(f"curve/{key}", float(row[key]))
+    if not math.isnan(reward_mean):
+        logger.record("curve/train_reward_mean", reward_mean)
+    logger.dump(steps)
+
+
+class _PurgingTensorBoard:
+    """Factory of SB3's TensorBoard output whose writer purges from ``purge_step``."""
+
+    @staticmethod
+    def make(folder: Path, purge_step: int | None) -> Any:
+        from stable_baselines3.common.logger import TensorBoardOutputFormat
+        from torch.utils.tensorboard import SummaryWriter
+
+        class Output(TensorBoardOutputFormat):
+            def __init__(self) -> None:  # SB3's own, with torch's purge_step
+                self.writer = SummaryWriter(log_dir=str(folder), purge_step=purge_step)
+                self._is_closed = False
+
+        return Output()
+
+
+def tensorboard_logger(folder: Path, purge_step: int | None = None) -> Any:
+    """SB3's ``Logger`` writing TensorBoard events into ``folder``. ``purge_step``: the
+    step a resumed run continues from; TensorBoard then drops the events that the
+    interrupted run wrote from there on, so each (tag, step) point appears once."""
+    from stable_baselines3.common.logger import Logger
+
+    return Logger(str(folder), [_PurgingTensorBoard.make(folder, purge_step)])
 
 
 def next_multiple(steps: int, every: int) -> int:
@@ -76,7 +119,7 @@ class ClockCallback(BaseCallback):
 class CurveCallback(BaseCallback):
     """The learning curve: a row at step 0, at the first rollout boundary past every
     ``eval_every`` steps and at the end, appended to progress.csv and recorded to SB3's
-    logger (``curve/*``, and ``rollout/ep_rew_mean`` where SB3 has no episode record)."""
+    logger (``record_curve``), so TensorBoard shows it next to SB3's own metrics."""
 
     def __init__(
         self,
@@ -128,14 +171,7 @@ class CurveCallback(BaseCallback):
         self.last_row, self.rows_logged = row, self.rows_logged + 1
         if row["success"] and self.first_success is None:
             self.first_success = (self.num_timesteps, self.wall.seconds())
-        self._record(row, mean)
-
-    def _record(self, row: dict[str, Any], reward_mean: float) -> None:
-        for key in ("margin_mean", "ratio_min", "success"):
-            self.logger.record(f"curve/{key}", float(row[key]))
-        if not math.isnan(reward_mean):
-            self.logger.record("curve/episode_return", reward_mean)
-        self.logger.dump(self.num_timesteps)
+        record_curve(self.logger, row, mean, self.num_timesteps)
 
 
 class CheckpointCallback(BaseCallback):

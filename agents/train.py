@@ -38,6 +38,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from agents import walk
+from agents.callbacks import tensorboard_logger
 from agents.checkpoints import BUFFER, latest_checkpoint, read_manifest, save_checkpoint
 from agents.config import (
     OFF_POLICY_ALGOS,
@@ -212,16 +213,17 @@ def learn(
     clock = Clock(cfg.total_steps, start)
     extensions = build_extensions(cfg, clock)
     spec = model_spec(cfg, clock, extensions, int(np.prod(venv.action_space.shape)))
-    tb = {"tensorboard_log": str(run / "tb")} if cfg.log.tensorboard else {}
     if ckpt is not None:
-        model = spec.algorithm.load(str(ckpt), env=venv, device="cpu", **tb)
+        model = spec.algorithm.load(str(ckpt), env=venv, device="cpu")
         model.learning_rate = spec.kwargs["learning_rate"]  # on this run's clock
         model._setup_lr_schedule()
         _restore(model, venv, ckpt, cfg.seed, extensions)
     else:
         model = spec.algorithm(
-            spec.policy, venv, **spec.kwargs, **tb, seed=cfg.seed, device="cpu", verbose=0
+            spec.policy, venv, **spec.kwargs, seed=cfg.seed, device="cpu", verbose=0
         )
+    if cfg.log.tensorboard:  # SB3's folder name; what followed the start step is purged
+        model.set_logger(tensorboard_logger(run / "tb" / f"{cfg.algo.upper()}_1", start))
     for ext in extensions:
         ext.configure(model)
     callbacks, curve = _callbacks(cfg, run, log, meta, clock, extensions, quiet)
@@ -231,8 +233,10 @@ def learn(
             total_timesteps=end - start,
             callback=CallbackList(callbacks),
             reset_num_timesteps=ckpt is None,
-            tb_log_name=cfg.algo.upper(),
+            **({} if cfg.algo in OFF_POLICY_ALGOS else {"log_interval": 1}),  # A2C's is 100
         )
+    if cfg.log.tensorboard:
+        model.logger.close()
     venv.close()
     return Learned(model, curve.wall.seconds(), curve.first_success, curve.last_row)
 

@@ -10,7 +10,8 @@ This module imports ``stable_baselines3`` (the ``[train]`` extra); nothing else 
 SB3 semantics: ``reset()`` returns only observations; ``step`` returns ``dones`` (all
 True: every step ends an episode) and a list of per-env info dicts, each with
 ``terminal_observation`` (the finished episode's context, float32 ``(1,)``),
-``TimeLimit.truncated`` (False), ``beta``, ``margin_longitudinal`` (strides, None for
+``TimeLimit.truncated`` (False), ``episode`` (SB3's ``Monitor`` record: return ``r``, length
+``l`` = 1, seconds ``t``), ``beta``, ``margin_longitudinal`` (strides, None for
 ``-inf``), ``floored``, ``sequence`` (e.g. "1423"), ``optimum`` and ``regret`` (None where
 unknown), and with ``full_info=True`` every key of the single environment's info
 (``gait``, ``gait_name``, ...). ``seed(s)`` seeds the next ``reset`` of the whole batch
@@ -20,6 +21,7 @@ with ``s`` (one generator; SB3's ``seed + i`` per env does not apply).
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -46,6 +48,16 @@ class BatchVecEnv(VecEnv):
 
     venv: Any
     actions: NDArray[np.float32] | None
+    _t_start: float | None = None
+
+    def _episode(self, episode_return: float, length: int) -> dict[str, float | int]:
+        """The ``info["episode"]`` of a finished episode, as SB3's ``Monitor`` writes it
+        (return ``r``, length ``l``, seconds since the first episode ended ``t``), so SB3
+        logs ``rollout/ep_rew_mean`` and ``rollout/ep_len_mean``."""
+        now = time.perf_counter()
+        if self._t_start is None:
+            self._t_start = now
+        return {"r": episode_return, "l": length, "t": round(now - self._t_start, 6)}
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store the actions for ``step_wait``."""
@@ -162,6 +174,7 @@ class CreepingGaitSB3VecEnv(BatchVecEnv):
                 sequence=sequence_string(seq_legs[k]),
                 optimum=_opt(optimum[k]),
                 regret=_opt(regret[k]),
+                episode=self._episode(float(rewards[k]), 1),
             )
             infos.append(d)
         self.reset_infos = [{"beta": float(b)} for b in info["beta"]]

@@ -4,7 +4,8 @@
 SB3 semantics: ``reset()`` returns only observations; ``step`` returns ``dones`` and
 per-env info dicts. A finished row's dict has ``terminal_observation`` (float32
 ``(6n + 4,)``), ``TimeLimit.truncated`` (False: episodes end by time or a fall, which
-are true ends), ``episode_return`` (the window's floored minimum margin), ``margin``
+are true ends), ``episode_return`` (the window's floored minimum margin), ``episode``
+(SB3's ``Monitor`` record of the episode: return ``r``, decisions ``l``, seconds ``t``), ``margin``
 (None for a fall or ``-inf``), ``fell`` and ``optimum``. Every row's dict has ``dt``: the
 time from the decision just taken to the row's next one (to the end of the episode for a
 finished row; 0 between decisions at the same instant), which the semi-Markov discount of
@@ -41,6 +42,7 @@ class CreepingGaitWalkSB3VecEnv(BatchVecEnv):
         self.venv = CreepingGaitWalkVectorEnv(num_envs, **env_kwargs)
         self.actions: NDArray[np.float32] | None = None
         self._returns = np.zeros(num_envs)
+        self._lengths = np.zeros(num_envs, dtype=np.int64)
         super().__init__(
             num_envs, self.venv.single_observation_space, self.venv.single_action_space
         )
@@ -51,6 +53,7 @@ class CreepingGaitWalkSB3VecEnv(BatchVecEnv):
         self._reset_seeds()
         self._reset_options()
         self._returns[:] = 0.0
+        self._lengths[:] = 0
         self.reset_infos = [{} for _ in range(self.num_envs)]
         return obs
 
@@ -59,6 +62,7 @@ class CreepingGaitWalkSB3VecEnv(BatchVecEnv):
         t0 = self.venv.state.t.copy()
         obs, rewards, terminated, truncated, info = self.venv.step(self._pop_actions())
         self._returns += rewards
+        self._lengths += 1
         dones = terminated | truncated
         t1 = info["time"].copy()
         if dones.any():
@@ -74,11 +78,13 @@ class CreepingGaitWalkSB3VecEnv(BatchVecEnv):
                     "terminal_observation": info["final_obs"][k].copy(),
                     "TimeLimit.truncated": False,
                     "episode_return": float(self._returns[k]),
+                    "episode": self._episode(float(self._returns[k]), int(self._lengths[k])),
                     "margin": m if math.isfinite(m) else None,
                     "fell": bool(final["fell"][k]),
                     "optimum": opt if math.isfinite(opt) else None,
                 }
                 self._returns[k] = 0.0
+                self._lengths[k] = 0
         return obs, rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:

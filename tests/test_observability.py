@@ -1,0 +1,88 @@
+"""What a user watches (issue 23 item 2): the learning-curve metrics reach SB3's
+logger and TensorBoard for PPO, A2C, SAC, TD3 and the baselines, next to SB3's own
+``rollout/ep_rew_mean``; a resumed run's TensorBoard has each (tag, step) once; a
+``creep train`` whose stderr is not a terminal prints one plain line per evaluation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip("stable_baselines3")
+pytest.importorskip("tensorboard")
+
+from train_configs import tiny_yaml
+
+from creep_env.cli import main
+
+
+def _scalars(tb: Path) -> dict[str, list[int]]:
+    """Every scalar tag of the TensorBoard folder ``tb`` and its steps."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    (run,) = [p for p in tb.iterdir() if p.is_dir()]
+    acc = EventAccumulator(str(run))
+    acc.Reload()
+    return {tag: [e.step for e in acc.Scalars(tag)] for tag in acc.Tags()["scalars"]}
+
+
+def _config(tmp_path: Path, algo: str) -> Path:
+    changes: dict[str, Any] = {"algo": algo, "log.tensorboard": True}
+    if algo in ("sac", "td3"):
+        changes |= {"ppo": None, "total_steps": 256}
+        changes |= {"offpolicy": {"n_envs": 4, "learning_starts": 64, "net_arch": [16]}}
+    if algo == "a2c":
+        changes |= {"ppo.batch_size": None, "ppo.n_epochs": None}
+    if algo == "random":
+        changes |= {"ppo": None}
+    path = tmp_path / f"{algo}.yaml"
+    path.write_text(tiny_yaml(changes), encoding="utf-8")
+    return path
+
+
+@pytest.mark.train
+@pytest.mark.parametrize("algo", ["ppo", "sac", pytest.param("a2c", marks=pytest.mark.slow),
+                                  pytest.param("td3", marks=pytest.mark.slow)])  # fmt: skip
+def test_curve_metrics_reach_tensorboard(tmp_path: Path, algo: str) -> None:
+    run = tmp_path / "run"
+    assert main(["train", "--config", str(_config(tmp_path, algo)), "--out", str(run),
+                 "--quiet"]) == 0  # fmt: skip
+    tags = _scalars(run / "tb")
+    assert {"curve/ratio_min", "curve/margin_mean", "curve/success"} <= tags.keys()
+    assert "rollout/ep_rew_mean" in tags  # the adapters' Monitor-style info["episode"]
+    assert tags["curve/ratio_min"][0] == 0
+
+
+def test_baselines_log_the_same_metrics(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    args = ["baseline", "random", "--config", str(_config(tmp_path, "random"))]
+    assert main([*args, "--out", str(run), "--quiet"]) == 0
+    assert "curve/ratio_min" in _scalars(run / "tb")
+
+
+@pytest.mark.train
+def test_a_resumed_run_has_each_point_once(tmp_path: Path) -> None:
+    from agents.config import load_config
+    from agents.runs import lock_run
+    from agents.train import learn, train
+
+    cfg = load_config(_config(tmp_path, "ppo"))
+    run = tmp_path / "run"
+    with lock_run(run):  # a run killed after its checkpoint at 256: rows at 320 and 384
+        learn(cfg, run, quiet=True, stop_at=384)
+    (run / "checkpoints" / "step_384.json").unlink()  # its last checkpoint torn
+    train(cfg, run, resume=True, quiet=True)
+    steps = _scalars(run / "tb")["curve/ratio_min"]
+    assert steps == sorted(set(steps)) and steps[-1] == cfg.total_steps
+
+
+def test_plain_progress_lines_without_a_terminal(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    run = tmp_path / "run"
+    assert main(["train", "--config", str(_config(tmp_path, "ppo")), "--out", str(run)]) == 0
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if "env steps" in ln]
+    assert len(lines) == 5  # rows at 0, 128, 256, 384, 512
+    assert lines[-1].startswith("tiny: 512 env steps,") and "margin / optimum" in lines[-1]
