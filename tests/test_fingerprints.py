@@ -140,7 +140,7 @@ CASES: dict[str, list[str]] = {
     "ppo_hexapod_contextual": [
         "train",
         "--config",
-        "configs/ppo_hexapod_contextual.yaml",
+        "results/insects/configs/ppo_hexapod_contextual.yaml",
         "--set",
         "total_steps=1024",
         "--set",

@@ -15,12 +15,8 @@ SCRIPTS = sorted((REPO / "results").rglob("*.py"))
 PACKAGES = ("agents", "creep_env")
 # Names a script needs that its module does not export yet, each with who exports it.
 # An entry must still be imported (test below), so it is removed once the name is public.
-PENDING_EXPORT = {
-    ("results/raw/critic.py", "agents.train", "scheduled_log_std"): (
-        "the exploration schedule's log std at a step; agents/train.py is being rewritten "
-        "(issue 22 item 2: the schedule becomes an extension module, which exports it)"
-    ),
-}
+PENDING_EXPORT: dict[tuple[str, str, str], str] = {}
+# (results/raw/critic.py's scheduled_log_std is exported by agents.extensions.exploration)
 
 
 def _module_file(module: str) -> Path | None:
