@@ -93,7 +93,7 @@ def _select(
 ) -> dict[str, Any]:
     """Train every candidate to ``select_at`` (those not stopped there yet) and keep the
     one with the highest mean margin there (ties: the first)."""
-    from agents.train import learn
+    from agents.learn import learn
 
     rows = []
     for k, (seed, sub) in enumerate(subs.items()):
@@ -125,7 +125,7 @@ def train_restarts(
 ) -> dict[str, Any]:
     """Select, train the kept candidate on, and evaluate it in ``run`` (see the module);
     the caller holds ``run``'s lock. Returns the final evaluation."""
-    from agents.train import Learned, final_evaluation, learn, save_model
+    from agents.learn import Learned, final_evaluation, learn, save_model
 
     check_owner(run, config_to_dict(cfg), restart=resume)
     subs = {s: run / "candidates" / f"seed_{s}" for s in candidate_seeds(cfg)}
