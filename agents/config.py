@@ -47,6 +47,7 @@ __all__ = [
     "RestartsConfig",
     "applies",
     "apply_overrides",
+    "buffer_bytes",
     "check_applicable",
     "check_runnable",
     "config_from_dict",
@@ -1056,6 +1057,11 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
     source = source or f"config '{cfg.name}'"
     if cfg.env.id not in gym.registry:
         raise ConfigError(f"{_where('env.id', source)}: {_short(cfg.env.id)} is not registered")
+    if cfg.algo in RL_ALGOS and cfg.env.id not in (ENV_ID, WALK_ENV_ID):
+        raise ConfigError(
+            f"{_where('env.id', source)}: {_short(cfg.env.id)}: creep train runs {cfg.algo} "
+            f"on the batched {ENV_ID} or {WALK_ENV_ID} only"
+        )
     known = _env_keywords(cfg.env.id)
     if known is not None:
         for key in cfg.env.kwargs:
@@ -1078,6 +1084,7 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
                         f"{_where('eval.betas', source)}: no creeping gait with a positive "
                         f"margin exists at beta = {b} for this environment"
                     )
+        _check_memory(cfg, env, source)
     finally:
         env.close()
     if cfg.algo == "cma":
@@ -1085,6 +1092,44 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
             import cma  # noqa: F401
         except ModuleNotFoundError:
             raise ConfigError(f"{_where('algo', source)}: cma needs the cma package") from None
+
+
+MEMORY_SHARE = 0.5
+"""The largest share of this machine's memory a run's buffers may take (checked before
+its folder exists; SB3 itself only warns, once it has allocated)."""
+
+
+def buffer_bytes(cfg: ExperimentConfig, obs_dim: int, act_dim: int) -> tuple[str, int]:
+    """``(key, bytes)``: the largest buffer of the run, SB3's float32 arrays: PPO's and
+    A2C's rollout (``n_steps * n_envs`` rows of the observation, the action and six
+    scalars), TD3's and SAC's replay buffer (``buffer_size`` rows of two observations,
+    the action and three scalars)."""
+    if cfg.algo in OFF_POLICY_ALGOS:
+        rows = cfg.offpolicy.buffer_size
+        return "offpolicy.buffer_size", 4 * rows * (2 * obs_dim + act_dim + 3)
+    rows = cfg.ppo.n_steps * cfg.ppo.n_envs
+    return "ppo.n_steps", 4 * rows * (obs_dim + act_dim + 6)
+
+
+def _check_memory(cfg: ExperimentConfig, env: Any, source: str) -> None:
+    """Refuse a run whose buffers would take more than ``MEMORY_SHARE`` of the memory."""
+    import os
+
+    if cfg.algo not in RL_ALGOS:
+        return
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return
+    obs = int(math.prod(env.observation_space.shape or (1,)))
+    act = int(math.prod(env.action_space.shape or (1,)))
+    key, need = buffer_bytes(cfg, obs, act)
+    if need > MEMORY_SHARE * total:
+        raise ConfigError(
+            f"{_where(key, source)}: the buffer of algo: {cfg.algo} would take "
+            f"{need / 2**30:.1f} GiB, more than {MEMORY_SHARE:.0%} of this machine's "
+            f"{total / 2**30:.1f} GiB"
+        )
 
 
 def dump_config(cfg: ExperimentConfig, path: str | Path) -> None:

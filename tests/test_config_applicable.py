@@ -84,3 +84,25 @@ def test_removed_options_read_only_at_their_neutral_value() -> None:
     assert config_from_dict(data).ppo.n_envs == 64
     with pytest.raises(ConfigError, match=r"ppo\.scale_obs.*removed"):
         config_from_dict({**data, "ppo": {"scale_obs": True}})
+
+
+@pytest.mark.parametrize(
+    ("changes", "needle"),
+    [
+        ({"env.id": "creep_env/CreepingGaitMujoco-v0"}, "creep train runs ppo on the batched"),
+        ({"ppo.n_steps": 10**9, "ppo.batch_size": 16}, "key 'ppo.n_steps': the buffer"),
+        (
+            {"ppo": None, "algo": "sac", "offpolicy.buffer_size": 10**11},
+            "key 'offpolicy.buffer_size': the buffer of algo: sac would take",
+        ),
+    ],
+)
+def test_run_time_limits_fail_before_the_folder_exists(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], changes: dict[str, Any], needle: str
+) -> None:
+    pytest.importorskip("gymnasium")
+    path = _write(tmp_path, changes)
+    run = tmp_path / "r"
+    assert main(["train", "--config", str(path), "--out", str(run), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err and not run.exists()
