@@ -41,6 +41,7 @@ __all__ = [
     "curve_point",
     "evaluate_points",
     "final_evaluation",
+    "load_model",
     "load_source",
     "make_task",
     "markdown_points",
@@ -377,17 +378,29 @@ def final_evaluation(
     return ev
 
 
+def _no_step_size(_progress: float) -> float:
+    return 0.0
+
+
+def load_model(algo: str, path: Path) -> Any:
+    """The SB3 model of ``algo`` saved at ``path``, to be evaluated: its step-size
+    schedules are replaced (they do not act in an evaluation, and those of models saved
+    before issue 22 name a class that moved, ``agents.train.LateStdLR``)."""
+    import stable_baselines3 as sb3
+
+    custom = {"learning_rate": 0.0, "lr_schedule": _no_step_size}
+    return getattr(sb3, algo.upper()).load(str(path), device="cpu", custom_objects=custom)
+
+
 def load_source(run_dir: Path, cfg: ExperimentConfig) -> GaitSource:
     """The gait source of a run folder: model.zip (PPO), best_action.json or the oracle."""
     import json
 
     if cfg.algo in RL_ALGOS:
-        import stable_baselines3 as sb3
-
         path = run_dir / "model.zip"
         if not path.exists():
             raise ValueError(f"{run_dir}: no model.zip (is the run finished?)")
-        return PolicySource(getattr(sb3, cfg.algo.upper()).load(str(path), device="cpu"))
+        return PolicySource(load_model(cfg.algo, path))
     if cfg.algo == "oracle":
         return OracleSource()
     path = run_dir / "best_action.json"

@@ -185,9 +185,9 @@ def learn(
     extensions = build_extensions(cfg, clock)
     spec = model_spec(cfg, clock, extensions, int(np.prod(venv.action_space.shape)))
     if ckpt is not None:
-        model = spec.algorithm.load(str(ckpt), env=venv, device="cpu")
-        model.learning_rate = spec.kwargs["learning_rate"]  # on this run's clock
-        model._setup_lr_schedule()
+        lr = spec.kwargs["learning_rate"]  # this run's schedule on this run's clock
+        custom = {"learning_rate": lr, "lr_schedule": lr}
+        model = spec.algorithm.load(str(ckpt), env=venv, device="cpu", custom_objects=custom)
         _restore(model, venv, ckpt, cfg.seed, extensions)
     else:
         model = spec.algorithm(

@@ -189,12 +189,12 @@ def final_evaluation(
 def evaluate_run(run_dir: Path, cfg: ExperimentConfig, out: Path) -> dict[str, Any]:
     """``creep evaluate`` of a walking run: its model's evaluation (``evaluate_policy``),
     written to ``out/evaluate.json`` and ``out/evaluate.md``; returns it."""
-    import stable_baselines3 as sb3
+    from agents.evaluate import load_model
 
     path = run_dir / "model.zip"
     if not path.exists():
         raise ValueError(f"{run_dir}: no model.zip (is the run finished?)")
-    model = getattr(sb3, cfg.algo.upper()).load(str(path), device="cpu")
+    model = load_model(cfg.algo, path)
     ev = evaluate_policy(
         model_policy(model), cfg.env_kwargs(), success_fraction=cfg.eval.success_fraction
     )

@@ -1,24 +1,34 @@
-"""Old run folders still evaluate: ``tests/fixtures/legacy_run`` was written by the
-trainer before issue 22 (its ``config.yaml`` is in the old schema); ``creep evaluate``
-and ``creep compare`` must read it and give the numbers it recorded."""
+"""Old run folders still evaluate: ``tests/fixtures/legacy_run`` and
+``legacy_run_late`` were written by the trainer before issue 22 (their ``config.yaml``
+is in the old schema; the second's model pickles the moved ``agents.train.LateStdLR``,
+the hexapod config's step size with a late exploration schedule and the value net's
+own step size); ``creep evaluate`` and ``creep compare`` must read them, without a
+warning, and give the numbers they recorded."""
 
 from __future__ import annotations
 
 import json
 import shutil
+import warnings
 from pathlib import Path
+
+import pytest
 
 from creep_env.cli import main
 
-LEGACY = Path(__file__).resolve().parent / "fixtures" / "legacy_run"
+FIXTURES = Path(__file__).resolve().parent / "fixtures"
+LEGACY = FIXTURES / "legacy_run"
 
 
-def test_legacy_run_evaluates(tmp_path: Path) -> None:
+@pytest.mark.parametrize("name", ["legacy_run", "legacy_run_late"])
+def test_legacy_run_evaluates(tmp_path: Path, name: str) -> None:
     run = tmp_path / "run"
-    shutil.copytree(LEGACY, run)
-    assert main(["evaluate", str(run), "--out", str(tmp_path / "ev")]) == 0
+    shutil.copytree(FIXTURES / name, run)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # e.g. SB3's "Could not deserialize object"
+        assert main(["evaluate", str(run), "--out", str(tmp_path / "ev")]) == 0
     got = json.loads((tmp_path / "ev" / "evaluate.json").read_text(encoding="utf-8"))
-    want = json.loads((LEGACY / "evaluation.json").read_text(encoding="utf-8"))
+    want = json.loads((FIXTURES / name / "evaluation.json").read_text(encoding="utf-8"))
     assert [p["margin"] for p in got["points"]] == [p["margin"] for p in want["points"]]
 
 
