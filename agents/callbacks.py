@@ -12,10 +12,12 @@ TensorBoard shows them next to SB3's own.
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
 import math
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +38,7 @@ __all__ = [
     "next_multiple",
     "record_curve",
     "tensorboard_logger",
+    "wandb_session",
 ]
 
 CurvePoint = Callable[[Any, Any], dict[str, Any]]
@@ -80,6 +83,34 @@ def tensorboard_logger(folder: Path, purge_step: int | None = None) -> Any:
     from stable_baselines3.common.logger import Logger
 
     return Logger(str(folder), [_PurgingTensorBoard.make(folder, purge_step)])
+
+
+@contextlib.contextmanager
+def wandb_session(
+    settings: dict[str, Any] | None, run: Path, config: dict[str, Any]
+) -> Iterator[list[Any]]:
+    """Weights & Biases for one ``learn`` (``log.wandb``): ``wandb.init`` with
+    ``settings`` syncing ``run/tb`` (a resume continues the same W&B run, its id the
+    folder's name and config), and wandb's SB3 callback; yields the callbacks to add
+    (none without ``settings``, or, with a one-line note, without the wandb package)."""
+    if settings is None:
+        yield []
+        return
+    try:
+        import wandb
+        from wandb.integration.sb3 import WandbCallback
+    except ModuleNotFoundError:
+        print("creep: note: log.wandb is set but wandb is not installed; skipped", file=sys.stderr)
+        yield []
+        return
+    digest = hashlib.sha256(str(run.resolve()).encode()).hexdigest()[:12]
+    init: dict[str, Any] = {"dir": str(run), "config": config, "sync_tensorboard": True}
+    init |= {"resume": "allow", "id": f"{config['name']}-{digest}"}
+    session = wandb.init(**{**init, **settings})
+    try:
+        yield [WandbCallback(verbose=0)]
+    finally:
+        session.finish()
 
 
 def next_multiple(steps: int, every: int) -> int:

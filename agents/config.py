@@ -247,6 +247,11 @@ class LogConfig:
         32768, "Env steps between checkpoints (0: none; model.zip is saved at the end).", ge=0
     )
     tensorboard: bool = _f(True, "Write TensorBoard logs under tb/.")
+    wandb: dict[str, Any] | None = _f(  # noqa: RUF009  (a field() with docs)
+        None,
+        "Weights & Biases: wandb.init keywords, at least {project: NAME}; it syncs tb/ "
+        "(needs tensorboard: true and the wandb package; without it, a one-line note).",
+    )
 
 
 @dataclass
@@ -638,6 +643,7 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
     _check_eval_betas(cfg, source)
     _check_on_policy(cfg, source)
     _check_extensions(cfg, source)
+    _check_log(cfg, source)
     if not _NAME_RE.match(cfg.name):
         raise ConfigError(
             f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
@@ -648,6 +654,19 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         raise ConfigError(
             f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
             "fixed env.beta, not env.beta_range"
+        )
+
+
+def _check_log(cfg: ExperimentConfig, source: str) -> None:
+    """``log.wandb`` names a project and syncs the TensorBoard logs."""
+    w = cfg.log.wandb
+    if w is None:
+        return
+    if not isinstance(w.get("project"), str) or not w["project"]:
+        raise ConfigError(f"{_where('log.wandb', source)}: needs project: NAME")
+    if not cfg.log.tensorboard:
+        raise ConfigError(
+            f"{_where('log.wandb', source)}: syncs the TensorBoard logs; set log.tensorboard: true"
         )
 
 

@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from agents import walk
-from agents.callbacks import tensorboard_logger
+from agents.callbacks import tensorboard_logger, wandb_session
 from agents.checkpoints import BUFFER, latest_checkpoint, read_manifest
 from agents.config import (
     OFF_POLICY_ALGOS,
@@ -200,12 +200,13 @@ def learn(
     callbacks, curve = _callbacks(cfg, run, log, meta, clock, extensions, quiet)
     end = cfg.total_steps if stop_at is None else min(stop_at, cfg.total_steps)
     if start < end:  # not already there
-        model.learn(
-            total_timesteps=end - start,
-            callback=CallbackList(callbacks),
-            reset_num_timesteps=ckpt is None,
-            **({} if cfg.algo in OFF_POLICY_ALGOS else {"log_interval": 1}),  # A2C's is 100
-        )
+        with wandb_session(cfg.log.wandb, run, config_to_dict(cfg)) as extra:
+            model.learn(
+                total_timesteps=end - start,
+                callback=CallbackList([*callbacks, *extra]),
+                reset_num_timesteps=ckpt is None,
+                **({} if cfg.algo in OFF_POLICY_ALGOS else {"log_interval": 1}),  # A2C: 100
+            )
     if cfg.log.tensorboard:
         model.logger.close()
     venv.close()

@@ -86,3 +86,54 @@ def test_plain_progress_lines_without_a_terminal(
     lines = [ln for ln in capsys.readouterr().err.splitlines() if "env steps" in ln]
     assert len(lines) == 5  # rows at 0, 128, 256, 384, 512
     assert lines[-1].startswith("tiny: 512 env steps,") and "margin / optimum" in lines[-1]
+
+
+def test_wandb_is_skipped_with_a_note_without_the_package(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "wandb", None)  # not installed, whatever the venv
+    path = _config(tmp_path, "ppo")
+    run = tmp_path / "run"
+    args = ["train", "--config", str(path), "--out", str(run), "--quiet"]
+    assert main([*args, "--set", "log.wandb={project: creep}"]) == 0
+    err = capsys.readouterr().err
+    assert "log.wandb is set but wandb is not installed; skipped" in err
+    assert (run / "evaluation.json").exists()
+
+
+def test_wandb_gets_the_run_and_its_callback(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """wandb's own client is not installed here: a stand-in records what it is given."""
+    import sys
+    import types
+
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    calls: dict[str, Any] = {}
+
+    class Session:
+        def finish(self) -> None:
+            calls["finished"] = True
+
+    class WandbCallback(BaseCallback):
+        def _on_step(self) -> bool:
+            calls["steps"] = self.num_timesteps
+            return True
+
+    def init(**kwargs: Any) -> Session:
+        calls["init"] = kwargs
+        return Session()
+
+    sb3 = types.SimpleNamespace(WandbCallback=WandbCallback)
+    monkeypatch.setitem(sys.modules, "wandb", types.SimpleNamespace(init=init))
+    monkeypatch.setitem(sys.modules, "wandb.integration", types.SimpleNamespace(sb3=sb3))
+    monkeypatch.setitem(sys.modules, "wandb.integration.sb3", sb3)
+    path = _config(tmp_path, "ppo")
+    args = ["train", "--config", str(path), "--out", str(tmp_path / "run"), "--quiet"]
+    assert main([*args, "--set", "log.wandb={project: creep, mode: offline}"]) == 0
+    assert calls["init"]["project"] == "creep" and calls["init"]["sync_tensorboard"]
+    assert calls["init"]["config"]["name"] == "tiny" and calls["finished"]
+    assert calls["steps"] == 512
