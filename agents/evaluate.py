@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from agents.config import RL_ALGOS, ExperimentConfig, config_to_dict
 from agents.runs import EVALUATION, atomic_write_json, atomic_write_text
+from creep_env.extras import needs_extra
 from creep_env.gait import GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import min_longitudinal_margin
@@ -295,7 +296,8 @@ def plot_gaits(
     """The learned gait (left) next to Eq. 78's crawl (right; for other than four legs the
     oracle's best gait in the task's body, e.g. the hexapod wave gait 164253) at up to
     ``max_rows`` betas, each drawn by the environment's renderer."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -386,7 +388,8 @@ def load_model(algo: str, path: Path) -> Any:
     """The SB3 model of ``algo`` saved at ``path``, to be evaluated: its step-size
     schedules are replaced (they do not act in an evaluation, and those of models saved
     before issue 22 name a class that moved, ``agents.train.LateStdLR``)."""
-    import stable_baselines3 as sb3
+    with needs_extra("train", "evaluating a trained model"):
+        import stable_baselines3 as sb3
 
     custom = {"learning_rate": 0.0, "lr_schedule": _no_step_size}
     return getattr(sb3, algo.upper()).load(str(path), device="cpu", custom_objects=custom)

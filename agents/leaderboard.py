@@ -20,8 +20,10 @@ rliable's definition) with a 95% percentile-bootstrap interval over seeds (10,00
 resamples, fixed seed), the mean, the success rate, the median steps and wall time to
 99% over the seeds that got there. Per algorithm over ids: the IQM of all (id, seed)
 scores with a stratified bootstrap (seeds resampled within each id), again as rliable.
-rliable itself is not a dependency: it pulls arch, statsmodels and seaborn for these
-few lines.
+rliable itself is not a dependency: it pulls arch (and statsmodels), seaborn, pandas
+and absl-py for these few lines. ``scipy.stats.bootstrap`` (percentile method, one
+sample per stratum) draws the same resamples and gives the same intervals to 1e-16
+(``tests/test_leaderboard.py``), but it refuses strata of one run.
 
 Outputs in ``--out``: ``leaderboard.md``, ``leaderboard.json``, ``runs.csv`` (one row per
 run) and ``leaderboard.png`` (IQM and interval per id and algorithm).
@@ -41,6 +43,9 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from creep_env.extras import MissingExtra, needs_extra, require
+from creep_env.markdown import markdown_table
 
 __all__ = ["bootstrap_ci", "collect_runs", "iqm", "main", "task_of"]
 
@@ -63,6 +68,7 @@ def bootstrap_ci(
 ) -> tuple[float, float]:
     """95% percentile interval of the IQM over all values, resampling with replacement
     within each group (stratified bootstrap; one group: the plain bootstrap)."""
+    # Ours, not scipy.stats.bootstrap: equal intervals, but scipy refuses one-run groups.
     from scipy.stats import trim_mean
 
     rng = np.random.default_rng(seed)
@@ -191,40 +197,40 @@ def _f(x: float | None, spec: str) -> str:
     return "-" if x is None else format(x, spec)
 
 
+_CELL_HEADER = (
+    "id", "algorithm", "seeds", "score IQM [95% CI]", "mean", "worst", "success",
+    "env steps (budget)", "steps to 99% (median)", "wall to 99% (median, s)", "wall per run (s)",
+)  # fmt: skip
+_OVERALL_HEADER = ("algorithm", "ids", "runs", "score IQM [95% CI]", "success")
+
+
+def _cell_row(c: dict[str, Any]) -> list[str]:
+    return [
+        f"`{c['env_id']}`", c["algo"], str(c["n_seeds"]),
+        f"{c['iqm']:.3f} [{c['ci95'][0]:.3f}, {c['ci95'][1]:.3f}]", f"{c['mean']:.3f}",
+        f"{c['min']:.3f}", f"{c['n_success']}/{c['n_seeds']}", f"{c['env_steps']:,}",
+        f"{_f(c['steps_to_99_median'], ',.0f')} ({c['n_reached_99']}/{c['n_seeds']})",
+        _f(c["wall_to_99_median"], ".1f"), f"{c['wall_time_median']:.1f}",
+    ]  # fmt: skip
+
+
+def _overall_row(o: dict[str, Any]) -> list[str]:
+    ids = ", ".join(i.removeprefix("creep_env/") for i in o["ids"])
+    ci = f"{o['iqm']:.3f} [{o['ci95'][0]:.3f}, {o['ci95'][1]:.3f}]"
+    return [o["algo"], ids, str(o["n_runs"]), ci, f"{o['success_rate']:.0%}"]
+
+
 def markdown(summary: dict[str, Any], budgets: dict[str, int]) -> str:
     """The tables of ``leaderboard.md``."""
-    lines = [
-        "| id | algorithm | seeds | score IQM [95% CI] | mean | worst | success | "
-        "env steps (budget) | steps to 99% (median) | wall to 99% (median, s) | wall per run (s) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-    ]
     cells = sorted(
         summary["cells"],
         key=lambda c: (c["env_id"], ALGO_ORDER.index(c["algo"]) if c["algo"] in ALGO_ORDER else 99),
     )
-    for c in cells:
-        lines.append(
-            f"| `{c['env_id']}` | {c['algo']} | {c['n_seeds']} | {c['iqm']:.3f} "
-            f"[{c['ci95'][0]:.3f}, {c['ci95'][1]:.3f}] | {c['mean']:.3f} | {c['min']:.3f} | "
-            f"{c['n_success']}/{c['n_seeds']} | {c['env_steps']:,} | "
-            f"{_f(c['steps_to_99_median'], ',.0f')} ({c['n_reached_99']}/{c['n_seeds']}) | "
-            f"{_f(c['wall_to_99_median'], '.1f')} | {c['wall_time_median']:.1f} |"
-        )
-    lines += [
-        "",
+    lines = [
+        markdown_table(_CELL_HEADER, [_cell_row(c) for c in cells]),
         "Over ids (IQM of every run's score, stratified bootstrap over seeds within ids):",
         "",
-        "| algorithm | ids | runs | score IQM [95% CI] | success |",
-        "| --- | --- | --- | --- | --- |",
-    ]
-    for o in summary["overall"]:
-        ids = ", ".join(i.removeprefix("creep_env/") for i in o["ids"])
-        lines.append(
-            f"| {o['algo']} | {ids} | {o['n_runs']} | {o['iqm']:.3f} "
-            f"[{o['ci95'][0]:.3f}, {o['ci95'][1]:.3f}] | {o['success_rate']:.0%} |"
-        )
-    lines += [
-        "",
+        markdown_table(_OVERALL_HEADER, [_overall_row(o) for o in summary["overall"]]),
         "Score 0 is the mean return of the uniform random policy, 1 the optimum "
         "(`creep_env.score`); `random` is random *search* (the best of the budget's uniform "
         "samples), `cma` CMA-ES. Success: the run's own criterion (one of the oracle's best "
@@ -239,7 +245,8 @@ def markdown(summary: dict[str, Any], budgets: dict[str, int]) -> str:
 
 def figure(summary: dict[str, Any], path: Path) -> None:
     """IQM and 95% interval per id (rows) and algorithm (colours)."""
-    import matplotlib
+    with needs_extra("train", "drawing figures"):
+        import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -285,6 +292,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("roots", nargs="+", type=Path, help="folders holding finished runs")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     args = p.parse_args(argv)
+    try:
+        require("train", "the leaderboard figure", "matplotlib")
+    except MissingExtra as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     missing = [r for r in args.roots if not r.is_dir()]
     if missing:
         print(f"error: no such folder: {missing[0]}", file=sys.stderr)

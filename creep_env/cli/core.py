@@ -10,7 +10,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from creep_env.gait import MAX_LEGS, GaitError, GaitFormula
+from creep_env.gait import COORD_LIMIT, MAX_LEGS, GaitError, GaitFormula
 from creep_env.geometry import LegGeometry
 from creep_env.margins import interference, margin_trace
 
@@ -37,13 +37,24 @@ def _read_text(source: str) -> tuple[str, str]:
     where = "stdin" if source == "-" else source
     try:
         if source == "-":
-            return sys.stdin.buffer.read().decode("utf-8"), where
-        with open(source, encoding="utf-8") as fh:
-            return fh.read(), where
+            if sys.stdin is None:
+                raise GaitError("stdin is closed: give a file, or pipe the JSON into `-`")
+            raw = sys.stdin.buffer.read(MAX_INPUT_BYTES + 1)
+        else:
+            with open(source, "rb") as fh:
+                raw = fh.read(MAX_INPUT_BYTES + 1)
     except OSError as exc:
-        raise GaitError(f"cannot read {source}: {exc.strerror}") from None
+        raise GaitError(f"cannot read {where}: {exc.strerror}") from None
+    if len(raw) > MAX_INPUT_BYTES:
+        raise GaitError(f"{where}: larger than {MAX_INPUT_BYTES:,} bytes; not a gait or geometry")
+    try:
+        return raw.decode("utf-8"), where
     except UnicodeDecodeError as exc:
         raise GaitError(f"{where}: not UTF-8 text (byte {exc.start})") from None
+
+
+MAX_INPUT_BYTES = 1_000_000
+"""Largest gait or geometry JSON read (a file, or stdin for ``-``)."""
 
 
 def read_gait(source: str) -> GaitFormula:
@@ -168,9 +179,16 @@ def read_geometry(source: str) -> LegGeometry:
     except RecursionError:
         raise GaitError(f"{where}: not a geometry: the JSON is nested too deeply") from None
     try:
-        return LegGeometry.from_dict(data)
+        geometry = LegGeometry.from_dict(data)
     except (TypeError, ValueError) as exc:
         raise GaitError(f"{where}: bad geometry: {exc}") from None
+    far = max(abs(h) + r for h, r in zip(geometry.hip_x, geometry.reach, strict=True))
+    if far > COORD_LIMIT:  # a workspace's end would be a foot position out of range
+        raise GaitError(
+            f"{where}: bad geometry: a workspace reaches {far:g} strides from the COG, "
+            f"beyond COORD_LIMIT = {COORD_LIMIT:g} (|hip_x| + reach)"
+        )
+    return geometry
 
 
 _PROGRESS_MIN_LPS = 1000
