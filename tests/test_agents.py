@@ -133,7 +133,9 @@ def test_search_baselines_on_a_tiny_budget(tmp_path: Path, algo: str) -> None:
     cfg = tiny_config(tmp_path)
     run = tmp_path / algo
     args = ["baseline", algo, "--config", str(cfg), "--out", str(run), "--quiet"]
-    assert main([*args, "--set", "total_steps=600", "--set", "baseline.batch_size=100"]) == 0
+    if algo == "random":  # CMA-ES sets its own population (baseline.cma_popsize)
+        args += ["--set", "baseline.batch_size=100"]
+    assert main([*args, "--set", "total_steps=600"]) == 0
     ev = evaluation(run)
     assert ev["algo"] == algo and ev["env_steps"] == 600
     best = json.loads((run / "best_action.json").read_text())

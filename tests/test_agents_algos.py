@@ -40,8 +40,13 @@ eval:
 
 
 def config(tmp_path: Path, algo: str) -> Path:
+    """``TINY`` for ``algo``, without the section it does not read (refused)."""
+    import yaml
+
+    data = yaml.safe_load(TINY.format(algo=algo))
+    del data["offpolicy" if algo in ("ppo", "a2c") else "ppo"]
     p = tmp_path / f"{algo}.yaml"
-    p.write_text(TINY.format(algo=algo), encoding="utf-8")
+    p.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     return p
 
 
