@@ -47,13 +47,17 @@ __all__ = [
     "OffPolicyConfig",
     "PPOConfig",
     "RestartsConfig",
+    "applies",
     "apply_overrides",
+    "buffer_bytes",
+    "check_applicable",
     "check_runnable",
     "config_from_dict",
     "config_to_dict",
     "dump_config",
     "load_config",
     "parse_override",
+    "translate_legacy",
 ]
 
 
@@ -116,11 +120,14 @@ class EnvConfig:
 
 @dataclass
 class PPOConfig:
-    """Hyperparameters of stable-baselines3 PPO (names as in SB3 where they exist).
+    """Hyperparameters of stable-baselines3 PPO and A2C (names as in SB3 where they
+    exist; A2C refuses the PPO-only ones), and the options of ``agents.extensions``.
 
-    Episodes last one step (a contextual bandit), so ``gamma`` and ``gae_lambda`` only
-    decide how the value baseline enters the advantage; with one-step episodes the
-    return is the reward whatever their values.
+    On the gait-formula env episodes last one step (a contextual bandit): the return is
+    the reward, and ``gamma`` and ``gae_lambda`` only decide how much of the value
+    estimate enters the advantage (the configs use 0). On the walking env episodes
+    have many decisions and both are the usual discount and GAE weight
+    (``configs/ppo_walk.yaml``).
     """
 
     n_envs: int = _f(64, "Environments stepped together (one vector env).", ge=1)
@@ -142,13 +149,24 @@ class PPOConfig:
     vf_lr_schedule: Literal["constant", "linear"] = _f(
         "linear", "With vf_learning_rate: 'constant', or 'linear' decay to 0 over total_steps."
     )
-    gamma: float = _f(0.99, "Discount (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    gamma: float = _f(
+        0.99,
+        "Discount per step (per unit of env time with discount_per_time); one-step "
+        "episodes: how much of the value estimate enters the advantage.",
+        ge=0.0,
+        le=1.0,
+    )
     discount_per_time: bool = _f(
         False,
         "Semi-Markov discount: gamma per unit of env time, gamma ** dt between decisions "
         "dt apart (the env reports info['dt']; agents.time_discount). False: per step.",
     )
-    gae_lambda: float = _f(0.95, "GAE lambda (irrelevant for one-step episodes).", ge=0.0, le=1.0)
+    gae_lambda: float = _f(
+        0.95,
+        "GAE lambda (one-step episodes: as gamma, only the value estimate's share).",
+        ge=0.0,
+        le=1.0,
+    )
     clip_range: float = _f(0.2, "PPO ratio clip.", gt=0.0)
     ent_coef: float = _f(0.0, "Entropy bonus coefficient.", ge=0.0)
     vf_coef: float = _f(0.5, "Value loss coefficient.", ge=0.0)
@@ -171,9 +189,6 @@ class PPOConfig:
     net_arch: list[int] = _f([64, 64], "Hidden layer sizes of the policy and value nets.", ge=1)  # noqa: RUF009  (a field() with docs)
     activation: Literal["tanh", "relu"] = _f("tanh", "Hidden activation.")
     ortho_init: bool = _f(True, "Orthogonal initialisation (SB3 default).")
-    reward_scale: float = _f(
-        1.0, "Rewards are multiplied by this for learning (evaluation is unscaled).", gt=0.0
-    )
     target_kl: float | None = _f(None, "Stop an update early past this KL (null: never).", gt=0.0)
     use_sde: bool = _f(False, "State-dependent exploration (gSDE) instead of a fixed Gaussian.")
     sde_sample_freq: int = _f(
@@ -182,11 +197,6 @@ class PPOConfig:
     squash_output: bool = _f(False, "gSDE only: squash actions with tanh (else clipped).")
     bounded_mean: bool = _f(
         False, "The Gaussian's mean is tanh-bounded to [-1, 1] (samples still clipped)."
-    )
-    scale_obs: bool = _f(
-        False,
-        "Contextual runs: the nets see beta mapped affinely from env.beta_range to [-1, 1] "
-        "(a features extractor saved with the model).",
     )
 
 
@@ -239,6 +249,11 @@ class LogConfig:
         32768, "Env steps between checkpoints (0: none; model.zip is saved at the end).", ge=0
     )
     tensorboard: bool = _f(True, "Write TensorBoard logs under tb/.")
+    wandb: dict[str, Any] | None = _f(  # noqa: RUF009  (a field() with docs)
+        None,
+        "Weights & Biases: wandb.init keywords, at least {project: NAME}; it syncs tb/ "
+        "(needs tensorboard: true and the wandb package; without it, a one-line note).",
+    )
 
 
 @dataclass
@@ -413,19 +428,7 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
     origin = typing.get_origin(tp)
     bad = _Bad(path, source, tp, value)
     if origin in (typing.Union, types.UnionType):
-        args = typing.get_args(tp)
-        if value is None:
-            if type(None) in args:
-                return None
-            raise bad
-        for arg in args:
-            if arg is type(None):
-                continue
-            try:
-                return _convert(value, arg, path, source)
-            except ConfigError:
-                continue
-        raise bad
+        return _convert_union(value, tp, bad, path, source)
     if origin is Literal:
         if value in typing.get_args(tp) and isinstance(value, str | int):
             return value
@@ -434,31 +437,54 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
         if not isinstance(value, Mapping):
             raise bad
         return _build(tp, value, path, source)
-    if origin is list:
-        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-            raise bad
-        (item,) = typing.get_args(tp)
-        return [_convert(v, item, f"{path}[{i}]", source) for i, v in enumerate(value)]
-    if origin is tuple:
-        items = typing.get_args(tp)
-        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-            raise bad
-        if len(value) != len(items):
-            raise ConfigError(
-                f"{_where(path, source)}: expected {len(items)} values, got {len(value)}"
-            )
-        return tuple(
-            _convert(v, t, f"{path}[{i}]", source)
-            for i, (v, t) in enumerate(zip(value, items, strict=True))
-        )
+    if origin in (list, tuple):
+        return _convert_sequence(value, tp, bad, path, source)
     if origin is dict:
         if not isinstance(value, Mapping) or not all(isinstance(k, str) for k in value):
             raise bad
         for k, v in value.items():  # env.kwargs: plain YAML scalars and short lists only
             _check_plain(v, f"{path}.{k}", source)
         return dict(value)
-    if tp is bool:
-        if isinstance(value, bool):
+    return _convert_scalar(value, tp, bad, path, source)
+
+
+def _convert_union(value: Any, tp: Any, bad: ConfigError, path: str, source: str) -> Any:
+    """``X | None`` and other unions: the first member type that takes ``value``."""
+    args = typing.get_args(tp)
+    if value is None:
+        if type(None) in args:
+            return None
+        raise bad
+    for arg in args:
+        if arg is type(None):
+            continue
+        try:
+            return _convert(value, arg, path, source)
+        except ConfigError:
+            continue
+    raise bad
+
+
+def _convert_sequence(value: Any, tp: Any, bad: ConfigError, path: str, source: str) -> Any:
+    """``list[X]`` (any length) and ``tuple[X, Y, ...]`` (that many values)."""
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence):
+        raise bad
+    if typing.get_origin(tp) is list:
+        (item,) = typing.get_args(tp)
+        return [_convert(v, item, f"{path}[{i}]", source) for i, v in enumerate(value)]
+    items = typing.get_args(tp)
+    if len(value) != len(items):
+        raise ConfigError(f"{_where(path, source)}: expected {len(items)} values, got {len(value)}")
+    return tuple(
+        _convert(v, t, f"{path}[{i}]", source)
+        for i, (v, t) in enumerate(zip(value, items, strict=True))
+    )
+
+
+def _convert_scalar(value: Any, tp: Any, bad: ConfigError, path: str, source: str) -> Any:
+    """``bool`` (only true/false), ``int`` (integral numbers), ``float`` and ``str``."""
+    if tp is bool or tp is str:
+        if isinstance(value, tp):
             return value
         raise bad
     if tp is int:
@@ -471,10 +497,6 @@ def _convert(value: Any, tp: Any, path: str, source: str) -> Any:
         if num is None:
             raise bad
         return num
-    if tp is str:
-        if isinstance(value, str):
-            return value
-        raise bad
     raise ConfigError(f"{_where(path, source)}: unsupported type {tp!r}")  # pragma: no cover
 
 
@@ -612,6 +634,7 @@ hidden names), at most 100 characters."""
 
 
 def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
+    """The rules between keys that the type and range checks cannot see."""
     env = cfg.env
     if (env.beta is None) == (env.beta_range is None):
         raise ConfigError(
@@ -620,6 +643,37 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
         )
     _check_env(cfg, source)
     _check_eval_betas(cfg, source)
+    _check_on_policy(cfg, source)
+    _check_extensions(cfg, source)
+    _check_log(cfg, source)
+    if not _NAME_RE.match(cfg.name):
+        raise ConfigError(
+            f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
+            "(not starting with a dot; it names the run folder runs/NAME)"
+        )
+    _check_restarts(cfg, source)
+    if cfg.contextual and cfg.algo in ("random", "cma"):
+        raise ConfigError(
+            f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
+            "fixed env.beta, not env.beta_range"
+        )
+
+
+def _check_log(cfg: ExperimentConfig, source: str) -> None:
+    """``log.wandb`` names a project and syncs the TensorBoard logs."""
+    w = cfg.log.wandb
+    if w is None:
+        return
+    if not isinstance(w.get("project"), str) or not w["project"]:
+        raise ConfigError(f"{_where('log.wandb', source)}: needs project: NAME")
+    if not cfg.log.tensorboard:
+        raise ConfigError(
+            f"{_where('log.wandb', source)}: syncs the TensorBoard logs; set log.tensorboard: true"
+        )
+
+
+def _check_on_policy(cfg: ExperimentConfig, source: str) -> None:
+    """PPO's rollout and minibatches, and gSDE's squashing."""
     rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
     if cfg.algo == "ppo" and rollout % cfg.ppo.batch_size:
         raise ConfigError(
@@ -633,57 +687,130 @@ def _check_consistency(cfg: ExperimentConfig, source: str) -> None:
             f"{_where('ppo.squash_output', source)}: needs ppo.use_sde: true (SB3 squashes "
             "only gSDE policies)"
         )
-    if cfg.ppo.bounded_mean and cfg.ppo.use_sde:
+
+
+def _check_extensions(cfg: ExperimentConfig, source: str) -> None:
+    """The options of ``agents.extensions``: what each needs."""
+    p = cfg.ppo
+    if p.bounded_mean and p.use_sde:
         raise ConfigError(
             f"{_where('ppo.bounded_mean', source)}: is for the plain Gaussian policy, not "
             "with ppo.use_sde: true"
         )
-    if cfg.ppo.lr_schedule == "std" and cfg.ppo.log_std_final is None:
+    if p.lr_schedule == "std" and p.log_std_final is None:
         raise ConfigError(
             f"{_where('ppo.lr_schedule', source)}: 'std' follows the exploration schedule; "
             "set ppo.log_std_final"
         )
-    if cfg.ppo.log_std_anneal_start > 0.0 and cfg.ppo.log_std_final is None:
+    if p.log_std_anneal_start > 0.0 and p.log_std_final is None:
         raise ConfigError(
             f"{_where('ppo.log_std_anneal_start', source)}: starts the exploration "
             "schedule; set ppo.log_std_final"
         )
-    if cfg.ppo.discount_per_time and not cfg.walking:
+    if p.discount_per_time and not cfg.walking:
         raise ConfigError(
             f"{_where('ppo.discount_per_time', source)}: needs an env that reports the "
             f"time between decisions ({WALK_ENV_ID}), not {cfg.env.id}"
         )
-    if cfg.ppo.vf_learning_rate is not None and cfg.algo != "ppo":
+    if p.vf_learning_rate is not None and cfg.algo != "ppo":
         raise ConfigError(
             f"{_where('ppo.vf_learning_rate', source)}: a separate value-net step size is "
             f"for algo: ppo, not {cfg.algo}"
         )
-    if cfg.ppo.scale_obs and (env.beta_range is None or cfg.walking):
-        raise ConfigError(
-            f"{_where('ppo.scale_obs', source)}: maps env.beta_range onto [-1, 1]; it needs "
-            "a contextual creep_env/CreepingGait-v0 (env.beta_range set)"
-        )
-    if cfg.ppo.scale_obs and cfg.algo not in ("ppo", "a2c"):
-        raise ConfigError(
-            f"{_where('ppo.scale_obs', source)}: is a policy option of algo: ppo and a2c, "
-            f"not {cfg.algo}"
-        )
-    if cfg.ppo.log_std_final is not None and cfg.ppo.use_sde:
+    if p.log_std_final is not None and p.use_sde:
         raise ConfigError(
             f"{_where('ppo.log_std_final', source)}: the schedule is for the plain Gaussian "
             "policy; set ppo.use_sde: false or ppo.log_std_final: null"
         )
-    if not _NAME_RE.match(cfg.name):
-        raise ConfigError(
-            f"{_where('name', source)}: {_short(cfg.name)} must be letters, digits and _ . + - "
-            "(not starting with a dot; it names the run folder runs/NAME)"
-        )
-    _check_restarts(cfg, source)
-    if cfg.contextual and cfg.algo in ("random", "cma"):
-        raise ConfigError(
-            f"{_where('algo', source)}: the {cfg.algo} baseline searches one gait, it needs a "
-            "fixed env.beta, not env.beta_range"
-        )
+
+
+SECTION_ALGOS: dict[str, tuple[str, ...]] = {
+    "ppo": ("ppo", "a2c"),
+    "offpolicy": OFF_POLICY_ALGOS,
+    "baseline": ("random", "cma"),
+}
+"""The algorithms that read each algorithm section."""
+OWN_KEYS: dict[str, tuple[str, ...]] = {
+    **dict.fromkeys(
+        ("ppo.n_envs", "ppo.lr_schedule", "ppo.net_arch", "ppo.activation", "ppo.log_std_init"),
+        ("ppo", "a2c"),
+    ),
+    **dict.fromkeys(("ppo.ortho_init", "ppo.squash_output", "ppo.bounded_mean"), ("ppo", "a2c")),
+    **dict.fromkeys(
+        ("ppo.log_std_final", "ppo.log_std_anneal_start", "ppo.discount_per_time"), ("ppo", "a2c")
+    ),
+    **dict.fromkeys(("ppo.vf_learning_rate", "ppo.vf_lr_schedule"), ("ppo",)),
+    **dict.fromkeys(
+        ("offpolicy.n_envs", "offpolicy.net_arch", "offpolicy.activation", "offpolicy.lr_schedule"),
+        OFF_POLICY_ALGOS,
+    ),
+    "offpolicy.action_noise": ("td3",),
+    "baseline.batch_size": ("random",),
+    "baseline.cma_popsize": ("cma",),
+    "baseline.cma_sigma0": ("cma",),
+}
+"""Keys of the algorithm sections that are not SB3 keywords (run settings, policy
+keywords, extensions), with the algorithms they apply to; every other key of ``ppo``
+and ``offpolicy`` is an SB3 keyword, checked against the algorithm's signature."""
+
+
+def _sb3_keywords(algo: str) -> frozenset[str] | None:
+    """The keyword names of SB3's class of ``algo`` (None: SB3 is not installed)."""
+    import inspect
+
+    try:
+        import stable_baselines3 as sb3
+    except ModuleNotFoundError:  # pragma: no cover - baselines-only installs
+        return None
+    return frozenset(inspect.signature(getattr(sb3, algo.upper())).parameters)
+
+
+def applies(algo: str, dotted: str) -> bool:
+    """Whether the algorithm-section key ``section.key`` is read by ``algo``."""
+    section, _, key = dotted.partition(".")
+    if algo not in SECTION_ALGOS.get(section, (algo,)):
+        return False
+    if not key or dotted in OWN_KEYS or section not in ("ppo", "offpolicy"):
+        return algo in OWN_KEYS.get(dotted, (algo,))
+    names = _sb3_keywords(algo)
+    return names is None or key in names
+
+
+def check_applicable(
+    data: Mapping[str, Any], algo: str, source: str, *, reused: bool = False
+) -> None:
+    """Refuse a key of an algorithm section in ``data`` (a config file with its
+    overrides) that ``algo`` does not read: never ignored silently. ``reused``: the
+    algorithm was overridden (``creep baseline random --config ppo.yaml`` runs a
+    baseline on a PPO config's env and budget), so the sections of the file's own
+    algorithm that ``algo`` does not read are passed over; keys of a section it reads
+    are still checked."""
+    for section in SECTION_ALGOS:
+        block = data.get(section)
+        if block is None:
+            continue
+        if not applies(algo, section):
+            if reused:
+                continue
+            raise ConfigError(
+                f"{_where(section, source)}: algo: {algo} does not read the {section} section "
+                f"(it is for {', '.join(SECTION_ALGOS[section])})"
+            )
+        if not isinstance(block, Mapping):
+            continue  # the type check names it
+        for key in block:
+            if not applies(algo, f"{section}.{key}"):
+                raise ConfigError(
+                    f"{_where(f'{section}.{key}', source)}: does not apply to algo: {algo} "
+                    f"({_why_not(algo, section, str(key))})"
+                )
+
+
+def _why_not(algo: str, section: str, key: str) -> str:
+    dotted = f"{section}.{key}"
+    if dotted in OWN_KEYS:
+        return f"it is for {', '.join(OWN_KEYS[dotted])}"
+    return f"not a keyword of stable_baselines3.{algo.upper()}"
 
 
 def _check_restarts(cfg: ExperimentConfig, source: str) -> None:
@@ -709,10 +836,48 @@ def _check_restarts(cfg: ExperimentConfig, source: str) -> None:
         )
 
 
+REMOVED_KEYS: dict[str, Any] = {"ppo.scale_obs": False, "ppo.reward_scale": 1.0}
+"""Keys of configs written before issue 22 that no longer exist, with the value under
+which the old config means what the current one does (the run folders of that time
+recorded every key, at its default where unused)."""
+
+
+def translate_legacy(data: Mapping[str, Any], source: str = "<config>") -> dict[str, Any]:
+    """A config of an old run folder (its ``config.yaml``) in today's schema: the
+    sections and keys its algorithm does not read dropped (the old code recorded them
+    all), and the keys of ``REMOVED_KEYS`` dropped where they hold their neutral value
+    (a removed option that was used is a ``ConfigError``)."""
+    out = dict(data)
+    if all(isinstance(out.get(s), Mapping) for s in (*SECTION_ALGOS, "restarts")):
+        # every section: the config.yaml of a run folder written before issue 22, which
+        # recorded the sections its algorithm does not read (at their defaults)
+        algo = str(out.get("algo", ExperimentConfig.algo))
+        for section in SECTION_ALGOS:
+            if not applies(algo, section):
+                del out[section]
+            else:
+                block = out[section]
+                out[section] = {k: v for k, v in block.items() if applies(algo, f"{section}.{k}")}
+    for dotted, neutral in REMOVED_KEYS.items():
+        section, key = dotted.split(".")
+        block = out.get(section)
+        if not isinstance(block, Mapping) or key not in block:
+            continue
+        if block[key] != neutral:
+            raise ConfigError(
+                f"{_where(dotted, source)}: this option was removed (issue 22: no maintained "
+                f"config used it); only its neutral value {neutral!r} is read"
+            )
+        out[section] = {k: v for k, v in block.items() if k != key}
+    return out
+
+
 def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> ExperimentConfig:
-    """Build and check an ``ExperimentConfig`` from a (YAML-loaded) mapping."""
+    """Build and check an ``ExperimentConfig`` from a (YAML-loaded) mapping (a config of
+    an old run folder is translated first, ``translate_legacy``)."""
     if not isinstance(data, Mapping):
         raise ConfigError(f"{source}: the top level must be a mapping of keys, got {data!r}")
+    data = translate_legacy(data, source)
     env = data.get("env")
     if isinstance(env, Mapping) and env.get("beta_range") is not None and "beta" not in env:
         # a contextual config need not write ``beta: null``
@@ -723,8 +888,9 @@ def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> Exper
 
 
 def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
-    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON. A walking
-    config has no ``env.encoding`` (the walking env has none)."""
+    """Plain nested dict of a config (tuples as lists), ready for YAML or JSON: the
+    sections and keys its algorithm reads (``applies``; a run folder's config.yaml
+    records what was used). A walking config has no ``env.encoding``."""
 
     def plain(v: Any) -> Any:
         if isinstance(v, tuple | list):
@@ -736,6 +902,13 @@ def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
     out = {k: plain(v) for k, v in dataclasses.asdict(cfg).items()}
     if cfg.walking:
         del out["env"]["encoding"]
+    for section in SECTION_ALGOS:  # record the sections (and keys) the run used
+        if not applies(cfg.algo, section):
+            del out[section]
+            continue
+        out[section] = {
+            k: v for k, v in out[section].items() if applies(cfg.algo, f"{section}.{k}")
+        }
     return out
 
 
@@ -848,6 +1021,7 @@ def load_config(
             f"{path}: empty config (it sets no key); write the keys of the experiment, "
             "see configs/ and docs/agents.md"
         )
+    file_algo = data.get("algo", ExperimentConfig.algo)
     if overrides:
         if isinstance(overrides, Mapping):
             ov = dict(overrides)
@@ -857,7 +1031,9 @@ def load_config(
         source = f"{path} (with --set {', '.join(ov)})"
     else:
         source = str(path)
+    data = translate_legacy(data, source)
     cfg = config_from_dict(data, source)
+    check_applicable(data, cfg.algo, source, reused=file_algo != cfg.algo)
     if config_to_dict(cfg) == config_to_dict(ExperimentConfig()):
         raise ConfigError(
             f"{source}: every key has its default value; write the keys of the experiment "
@@ -900,6 +1076,11 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
     source = source or f"config '{cfg.name}'"
     if cfg.env.id not in gym.registry:
         raise ConfigError(f"{_where('env.id', source)}: {_short(cfg.env.id)} is not registered")
+    if cfg.algo in RL_ALGOS and cfg.env.id not in (ENV_ID, WALK_ENV_ID):
+        raise ConfigError(
+            f"{_where('env.id', source)}: {_short(cfg.env.id)}: creep train runs {cfg.algo} "
+            f"on the batched {ENV_ID} or {WALK_ENV_ID} only"
+        )
     known = _env_keywords(cfg.env.id)
     if known is not None:
         for key in cfg.env.kwargs:
@@ -922,12 +1103,51 @@ def check_runnable(cfg: ExperimentConfig, source: str | None = None) -> None:
                         f"{_where('eval.betas', source)}: no creeping gait with a positive "
                         f"margin exists at beta = {b} for this environment"
                     )
+        _check_memory(cfg, env, source)
     finally:
         env.close()
     if cfg.algo == "cma":
         require("train", f"{_where('algo', source)}: cma", "cma")
     if cfg.log.tensorboard and cfg.algo in RL_ALGOS:
         require("train", f"{_where('log.tensorboard', source)}: TensorBoard logs", "tensorboard")
+
+
+MEMORY_SHARE = 0.5
+"""The largest share of this machine's memory a run's buffers may take (checked before
+its folder exists; SB3 itself only warns, once it has allocated)."""
+
+
+def buffer_bytes(cfg: ExperimentConfig, obs_dim: int, act_dim: int) -> tuple[str, int]:
+    """``(key, bytes)``: the largest buffer of the run, SB3's float32 arrays: PPO's and
+    A2C's rollout (``n_steps * n_envs`` rows of the observation, the action and six
+    scalars), TD3's and SAC's replay buffer (``buffer_size`` rows of two observations,
+    the action and three scalars)."""
+    if cfg.algo in OFF_POLICY_ALGOS:
+        rows = cfg.offpolicy.buffer_size
+        return "offpolicy.buffer_size", 4 * rows * (2 * obs_dim + act_dim + 3)
+    rows = cfg.ppo.n_steps * cfg.ppo.n_envs
+    return "ppo.n_steps", 4 * rows * (obs_dim + act_dim + 6)
+
+
+def _check_memory(cfg: ExperimentConfig, env: Any, source: str) -> None:
+    """Refuse a run whose buffers would take more than ``MEMORY_SHARE`` of the memory."""
+    import os
+
+    if cfg.algo not in RL_ALGOS:
+        return
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return
+    obs = int(math.prod(env.observation_space.shape or (1,)))
+    act = int(math.prod(env.action_space.shape or (1,)))
+    key, need = buffer_bytes(cfg, obs, act)
+    if need > MEMORY_SHARE * total:
+        raise ConfigError(
+            f"{_where(key, source)}: the buffer of algo: {cfg.algo} would take "
+            f"{need / 2**30:.1f} GiB, more than {MEMORY_SHARE:.0%} of this machine's "
+            f"{total / 2**30:.1f} GiB"
+        )
 
 
 def dump_config(cfg: ExperimentConfig, path: str | Path) -> None:

@@ -87,7 +87,7 @@ def test_the_corrected_baseline_runs_after_a_failed_start(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     run = _failed_start(tmp_path, {"env.beta": 0.9})  # a ppo run that failed
-    cfg = write(tmp_path, tiny_yaml({"algo": "oracle"}), "oracle.yaml")
+    cfg = write(tmp_path, tiny_yaml({"algo": "oracle", "ppo": None}), "oracle.yaml")
     assert main(["baseline", "oracle", "--config", str(cfg), "--out", str(run)]) == 2
     one_line_error(capsys, "holds a ppo run")  # another algorithm: never taken over
     fresh = tmp_path / "b"  # an oracle baseline of another beta that failed after its header
@@ -265,7 +265,7 @@ def test_an_unreachable_ray_address_fails_at_once(
 
 # ------------------------------------------------------------ compare: guarded readers
 def _finished_oracle(tmp_path: Path) -> Path:
-    cfg = write(tmp_path, tiny_yaml({"algo": "oracle"}), "oracle.yaml")
+    cfg = write(tmp_path, tiny_yaml({"algo": "oracle", "ppo": None}), "oracle.yaml")
     run = tmp_path / "runs" / "o"
     assert main(["baseline", "oracle", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0
     return run
@@ -353,7 +353,9 @@ def test_an_emptied_run_config_is_refused_by_evaluate_and_resume(
 def test_evaluate_of_a_torn_best_action_is_one_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str
 ) -> None:
-    cfg = write(tmp_path, tiny_yaml({"algo": "random", "total_steps": 64}), "random.yaml")
+    cfg = write(
+        tmp_path, tiny_yaml({"algo": "random", "ppo": None, "total_steps": 64}), "random.yaml"
+    )
     run = tmp_path / "r"
     assert main(["baseline", "random", "--config", str(cfg), "--out", str(run), "--quiet"]) == 0
     capsys.readouterr()
