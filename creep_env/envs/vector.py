@@ -134,19 +134,6 @@ class CreepingGaitVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], 
         self._geo = self.task.decoder_rows
         self._fixed_optimum: tuple[float, float] | None = None
 
-    def get_state(self) -> dict[str, Any]:
-        """The current episodes' duty factors (a copy), for training checkpoints; the
-        generator's state is ``np_random.bit_generator.state``."""
-        beta = None if self._beta is None else self._beta.copy()
-        return {"beta": beta, "beta_scalar": self._beta_scalar}
-
-    def set_state(self, state: dict[str, Any]) -> None:
-        """Restore a ``get_state`` (same settings and ``num_envs``; a state without
-        ``beta_scalar`` keeps the current one)."""
-        beta = state["beta"]
-        self._beta = None if beta is None else np.array(beta, dtype=np.float64)
-        self._beta_scalar = state.get("beta_scalar", self._beta_scalar)
-
     def _contexts(self, options: dict[str, Any] | None) -> FloatArray:
         """The next N duty factors; sets ``_beta_scalar`` when they are all one value."""
         self._beta_scalar = None
