@@ -14,13 +14,12 @@ from __future__ import annotations
 
 import hashlib
 import io
-import json
 import re
 import sys
 from pathlib import Path
 from typing import Any
 
-from agents.runs import atomic_write_bytes, atomic_write_json
+from agents.runs import RunError, atomic_write_bytes, atomic_write_json, read_manifest_checked
 
 __all__ = ["BUFFER", "latest_checkpoint", "read_manifest", "save_checkpoint"]
 
@@ -66,13 +65,13 @@ def save_checkpoint(
 def _manifest_problem(ckdir: Path, steps: int) -> tuple[dict[str, Any] | None, str]:
     """``(manifest, "")`` of a complete checkpoint, or ``(None, why not)``."""
     path = ckdir / f"step_{steps}.json"
-    try:
-        meta = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
+    if not path.exists():
         return None, "no manifest"
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
-        return None, "unreadable manifest"
-    if not isinstance(meta, dict) or meta.get("env_steps") != steps:
+    try:
+        meta = read_manifest_checked(path)  # types and ranges: a hand-edited one is named
+    except RunError as exc:
+        return None, f"unreadable manifest: {str(exc).removeprefix(f'{path}: ')}"
+    if meta["env_steps"] != steps:
         return None, "manifest of another step"
     files = meta.get("files")
     extra = (BUFFER,) if isinstance(files, dict) and f"step_{steps}{BUFFER}" in files else ()
@@ -115,5 +114,4 @@ def latest_checkpoint(run_dir: Path, *, warn: bool = True) -> Path | None:
 
 def read_manifest(ckpt: Path) -> dict[str, Any]:
     """The manifest of a checkpoint found by ``latest_checkpoint`` (its ``.zip`` path)."""
-    meta: dict[str, Any] = json.loads(ckpt.with_suffix(".json").read_text(encoding="utf-8"))
-    return meta
+    return read_manifest_checked(ckpt.with_suffix(".json"))

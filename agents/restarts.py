@@ -16,7 +16,6 @@ trained again, the selection (``selection.json``) is written once.
 from __future__ import annotations
 
 import dataclasses
-import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -33,6 +32,7 @@ from agents.runs import (
     check_owner,
     curve_text,
     read_curve,
+    read_selection,
     write_header,
 )
 
@@ -131,7 +131,7 @@ def train_restarts(
     subs = {s: run / "candidates" / f"seed_{s}" for s in candidate_seeds(cfg)}
     write_header(run, config_to_dict(cfg), argv, resumed=resume and (run / "candidates").exists())
     if (run / SELECTION).exists():
-        selection = json.loads((run / SELECTION).read_text(encoding="utf-8"))
+        selection = read_selection(run / SELECTION, candidate_seeds(cfg))
     else:
         selection = _select(cfg, subs, argv, quiet)
         atomic_write_json(run / SELECTION, selection)

@@ -29,7 +29,6 @@ uninterrupted run would have (tests/test_agents.py, tests/test_restarts.py).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -38,7 +37,8 @@ from agents.checkpoints import latest_checkpoint, read_manifest, save_checkpoint
 from agents.config import RL_ALGOS, ExperimentConfig, check_runnable
 from agents.learn import Learned, final_evaluation, learn, make_vec_env, save_model
 from agents.models import algorithm_class, model_spec
-from agents.runs import RunError, is_finished, lock_run
+from agents.runs import RunError, is_finished, lock_run, read_evaluation
+from creep_env.extras import require
 
 __all__ = [
     "Learned",
@@ -82,6 +82,7 @@ def train(
     """
     if cfg.algo not in RL_ALGOS:
         raise RunError(f"config algo is {cfg.algo!r}; use `creep baseline {cfg.algo}`")
+    require("train", "training", "torch", "stable_baselines3")  # one line, not a traceback
     check_runnable(cfg)
     run = Path(run_dir)
     if is_finished(run) and not resume:
@@ -89,7 +90,7 @@ def train(
     with lock_run(run):
         if is_finished(run):  # finished while we waited for the lock
             if resume:
-                return dict(json.loads((run / "evaluation.json").read_text(encoding="utf-8")))
+                return read_evaluation(run)
             raise RunError(f"{run} already holds a finished run; choose another --out")
         if cfg.restarts.candidates > 1:
             from agents.restarts import train_restarts

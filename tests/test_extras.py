@@ -117,6 +117,13 @@ LIBRARY_CASES = [
         "plot",
         "matplotlib",
     ),
+    (
+        ["torch"],
+        "from agents.config import load_config\nfrom agents.train import train\n"
+        f"train(load_config({str(ROOT / 'configs' / 'default.yaml')!r}), 'run')",
+        "train",
+        "torch",
+    ),
     (["stable_baselines3"], "import creep_env.envs.sb3", "train", "stable_baselines3"),
     (["stable_baselines3"], "import creep_env.envs.walk_sb3", "train", "stable_baselines3"),
     (

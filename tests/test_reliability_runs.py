@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import stat
 import subprocess
 import sys
@@ -284,10 +285,19 @@ def test_torn_checkpoints_are_skipped_and_resume_is_exact(
     (ck / "step_448.json").write_text(
         (ck / "step_256.json").read_text().replace('"env_steps": 256', '"env_steps": 448')
     )  # a manifest whose parts do not match it
+    for steps, edit in ((512, '"wall_time": NaN'), (576, '"wall": 1.0')):  # hand-edited
+        for part in (".zip", ".rng.pt"):
+            (ck / f"step_{steps}{part}").write_bytes((ck / f"step_256{part}").read_bytes())
+        text = (
+            (ck / "step_256.json").read_text().replace('"env_steps": 256', f'"env_steps": {steps}')
+        )
+        (ck / f"step_{steps}.json").write_text(re.sub(r'"wall_time": [0-9.e+-]+', edit, text))
     capsys.readouterr()
     assert main(["train", "--resume", str(run), "--quiet"]) == 0
     err = capsys.readouterr().err
     assert "skipping torn checkpoint step_448" in err and "skipping torn checkpoint step_384" in err
+    assert "step_512 (unreadable manifest: NaN is not a JSON number)" in err
+    assert "step_576 (unreadable manifest: key 'wall_time' is missing" in err
     assert _steps(run) == _steps(ref)  # nothing lost, nothing counted twice
     ev_ref = json.loads((ref / "evaluation.json").read_text())
     ev = json.loads((run / "evaluation.json").read_text())

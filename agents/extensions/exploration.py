@@ -17,7 +17,11 @@ import math
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
-from stable_baselines3.common.callbacks import BaseCallback
+
+from creep_env.extras import needs_extra
+
+with needs_extra("train", "training"):
+    from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.extensions import Clock, ClockedSchedule, Extension, ModelSpec
 
