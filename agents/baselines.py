@@ -70,8 +70,10 @@ class _Search:
         self.logger: Any = None
         if cfg.log.tensorboard:  # the learning-curve metrics, as `creep train` logs them
             from agents.callbacks import tensorboard_logger
+            from agents.scoring import curve_scorer
 
             self.logger = tensorboard_logger(run_dir / "tb" / f"{cfg.algo.upper()}_1", 0)
+            self.scorer = curve_scorer(cfg)
         import sys
 
         self.bar = tqdm(
@@ -118,7 +120,7 @@ class _Search:
             from agents.callbacks import record_curve
 
             mean = self.reward_sum / self.reward_n if self.reward_n else math.nan
-            record_curve(self.logger, row, mean, self.steps)
+            record_curve(self.logger, row, mean, self.steps, self.scorer)
         self.reward_sum, self.reward_n = 0.0, 0
         self.log.append(row)
         if row["success"] and self.first_success is None:

@@ -53,12 +53,21 @@ CURVE_METRICS = ("margin_mean", "ratio_min", "success")
 """The learning-curve columns also recorded to SB3's logger (as ``curve/<name>``)."""
 
 
-def record_curve(logger: Any, row: dict[str, Any], reward_mean: float, steps: int) -> None:
+def record_curve(
+    logger: Any,
+    row: dict[str, Any],
+    reward_mean: float,
+    steps: int,
+    scorer: Callable[[dict[str, Any]], float] | None = None,
+) -> None:
     """Record one learning-curve row to an SB3 ``Logger`` and write it at ``steps``:
-    ``curve/*`` and the mean training return since the last row (one-step episodes:
-    the mean reward; the walking env's step rewards)."""
+    ``curve/*``, the normalised score where one applies (``agents.scoring``) and the
+    mean training return since the last row (one-step episodes: the mean reward; the
+    walking env's step rewards)."""
     for key in CURVE_METRICS:
         logger.record(f"curve/{key}", float(row[key]))
+    if scorer is not None:
+        logger.record("curve/score", scorer(row))
     if not math.isnan(reward_mean):
         logger.record("curve/train_reward_mean", reward_mean)
     logger.dump(steps)
@@ -163,10 +172,11 @@ class CurveCallback(BaseCallback):
         eval_every: int,
         wall: WallClock,
         first_success: tuple[int, float] | None = None,
+        scorer: Callable[[dict[str, Any]], float] | None = None,
     ) -> None:
         super().__init__()
         self.log, self.point, self.eval_every, self.wall = log, point, eval_every, wall
-        self.first_success = first_success
+        self.first_success, self.scorer = first_success, scorer
         """``(env steps, seconds)`` of the first row that succeeded."""
         self.last_row: dict[str, Any] | None = None
         self.rows_logged = 0
@@ -206,7 +216,7 @@ class CurveCallback(BaseCallback):
         self.last_row, self.rows_logged = row, self.rows_logged + 1
         if row["success"] and self.first_success is None:
             self.first_success = (self.num_timesteps, self.wall.seconds())
-        record_curve(self.logger, row, mean, self.num_timesteps)
+        record_curve(self.logger, row, mean, self.num_timesteps, self.scorer)
 
 
 class CheckpointCallback(BaseCallback):

@@ -41,6 +41,7 @@ from agents.runs import (
     check_owner,
     write_header,
 )
+from agents.scoring import curve_scorer
 
 __all__ = ["Learned", "final_evaluation", "learn", "make_vec_env", "save_model"]
 
@@ -145,7 +146,8 @@ def _callbacks(
     fs = meta.get("first_success")
     first = None if fs is None else (int(fs[0]), float(fs[1]))
     wall = WallClock(float(meta.get("wall_time", 0.0)))
-    curve = CurveCallback(log, _curve_point(cfg), cfg.log.eval_every, wall, first)
+    scorer = curve_scorer(cfg)
+    curve = CurveCallback(log, _curve_point(cfg), cfg.log.eval_every, wall, first, scorer)
     curve.last_row = meta.get("last_row")
     ckpts = CheckpointCallback(
         run / "checkpoints", cfg.log.checkpoint_every, clock.horizon, curve, list(extensions)

@@ -137,3 +137,27 @@ def test_wandb_gets_the_run_and_its_callback(
     assert calls["init"]["project"] == "creep" and calls["init"]["sync_tensorboard"]
     assert calls["init"]["config"]["name"] == "tiny" and calls["finished"]
     assert calls["steps"] == 512
+
+
+def test_the_score_is_logged_where_a_scored_id_has_the_run_settings(tmp_path: Path) -> None:
+    """``curve/score`` is the normalised score of ``creep_env.scores`` at the curve's
+    margin, logged only where a registered fixed-beta id has the run's settings."""
+    from agents.config import load_config
+    from agents.scoring import curve_scorer, scored_id
+    from creep_env.scores import score
+
+    at_09 = load_config(_config(tmp_path, "random"), {"env.beta": 0.9})
+    assert scored_id(at_09) == "creep_env/CreepingGait-v0"
+    scorer = curve_scorer(at_09)
+    assert scorer is not None
+    assert scorer({"margin_mean": 0.1}) == score("creep_env/CreepingGait-v0", 0.1)
+    assert scored_id(load_config(_config(tmp_path, "random"))) is None  # beta 0.85: no id
+    contextual = {"env.beta": None, "env.beta_range": [0.76, 0.98]}
+    assert scored_id(load_config(_config(tmp_path, "ppo"), contextual)) is None
+    raw = load_config(_config(tmp_path, "random"), {"env.beta": 0.9, "env.encoding": "raw"})
+    assert scored_id(raw) == "creep_env/CreepingGaitRaw-v0"
+
+    run = tmp_path / "run"
+    args = ["baseline", "random", "--config", str(_config(tmp_path, "random"))]
+    assert main([*args, "--set", "env.beta=0.9", "--out", str(run), "--quiet"]) == 0
+    assert "curve/score" in _scalars(run / "tb")
