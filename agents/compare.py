@@ -406,6 +406,28 @@ def _runner_up(n: int, geometry: Any, beta: float, best: float) -> float:
     return math.nan
 
 
+def _oracle_curve(
+    n: int, geometry: Any, rs: Sequence[RunRecord]
+) -> tuple[list[float], list[float], list[str]]:
+    """The oracle's best margin over beta for ``n`` legs and ``geometry``, and its best
+    sequences: dense where the oracle is cheap, else the optima the runs' evaluations
+    stored."""
+    import numpy as np
+
+    from agents.evaluate import oracle_best
+
+    if math.factorial(n - 1) <= _DENSE_CURVE_MAX_SEQUENCES:
+        grid = [float(x) for x in np.linspace(1.0 - 1.0 / n, 0.99, _CURVE_POINTS)]
+        answers = [oracle_best(n, geometry, b) for b in grid]
+        xs = [b for b, a in zip(grid, answers, strict=True) if a.margin is not None]
+        ys = [a.margin for a in answers if a.margin is not None]
+        return xs, ys, sorted({q for a in answers for q in a.sequences})
+    points = [p for r in rs for p in r.evaluation["points"]]
+    stored = sorted({(float(p["beta"]), float(p["optimum"])) for p in points})
+    seqs = sorted({q for p in points for q in p.get("best_sequences", [])})
+    return [b for b, _ in stored], [m for _, m in stored], seqs
+
+
 def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
     """The oracle's best margin against beta for every (legs, body) among the runs, its
     best sequences named, and every run's evaluated points."""
@@ -414,10 +436,9 @@ def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     from agents.config import config_from_dict
-    from agents.evaluate import make_task, oracle_best
+    from agents.evaluate import make_task
 
     fig, ax = plt.subplots(figsize=(8.0, 5.0))
     bodies: dict[tuple[int, Any], list[RunRecord]] = defaultdict(list)
@@ -426,26 +447,7 @@ def _plot_margin_vs_beta_oracle(runs: Sequence[RunRecord], path: Path) -> None:
         bodies[(task.n_legs, task.geometry)].append(r)
     lows, highs = [], []
     for (n, geometry), rs in sorted(bodies.items(), key=lambda kv: kv[0][0]):
-        lo = 1.0 - 1.0 / n
-        if math.factorial(n - 1) <= _DENSE_CURVE_MAX_SEQUENCES:
-            grid = [float(x) for x in np.linspace(lo, 0.99, _CURVE_POINTS)]
-            answers = [oracle_best(n, geometry, b) for b in grid]
-            xs = [b for b, a in zip(grid, answers, strict=True) if a.margin is not None]
-            ys = [a.margin for a in answers if a.margin is not None]
-            seqs = sorted({q for a in answers for q in a.sequences})
-        else:
-            stored = sorted(
-                {
-                    (float(p["beta"]), float(p["optimum"]))
-                    for r in rs
-                    for p in r.evaluation["points"]
-                }
-            )
-            xs = [b for b, _ in stored]
-            ys = [m for _, m in stored]
-            seqs = sorted(
-                {q for r in rs for p in r.evaluation["points"] for q in p.get("best_sequences", [])}
-            )
+        xs, ys, seqs = _oracle_curve(n, geometry, rs)
         if math.factorial(n - 1) <= _DENSE_CURVE_MAX_SEQUENCES:
             second = [_runner_up(n, geometry, b, m) for b, m in zip(xs, ys, strict=True)]
             ax.plot(xs, second, color="0.5", ls=":", lw=1.0,

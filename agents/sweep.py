@@ -101,6 +101,42 @@ def _seeds(value: Any, where: str) -> list[int]:
     raise SweepError(f"{where}: seeds must be a count or a list of ints >= 0, got {value!r}")
 
 
+def _group(p: Path, i: int, g: Any, top_seeds: list[int]) -> dict[str, Any]:
+    """Group ``i`` of sweep file ``p``, checked, with its config path resolved."""
+    where = f"{p}: groups[{i}]"
+    if not isinstance(g, Mapping):
+        raise SweepError(f"{where}: must be a mapping with key 'config'")
+    bad = sorted(set(g) - _GROUP_KEYS)
+    if bad:
+        raise SweepError(
+            f"{where}: unknown key '{bad[0]}' (known: {', '.join(sorted(_GROUP_KEYS))})"
+        )
+    cfg = g.get("config")
+    if not isinstance(cfg, str):
+        raise SweepError(f"{where}: key 'config' must be a path, got {cfg!r}")
+    cfg_path = Path(cfg)
+    if not cfg_path.exists() and (p.parent / cfg).exists():
+        cfg_path = p.parent / cfg
+    elif not cfg_path.exists():  # configs/NAME.yaml outside a checkout: the shipped file
+        cfg_path = find_config(cfg) or cfg_path
+    grid = g.get("grid") or {}
+    fixed = g.get("set") or {}
+    if not isinstance(grid, Mapping) or not all(isinstance(v, list) and v for v in grid.values()):
+        raise SweepError(f"{where}: key 'grid' must map dotted keys to non-empty lists")
+    if not isinstance(fixed, Mapping):
+        raise SweepError(f"{where}: key 'set' must map dotted keys to values")
+    bad_key = next((k for k in [*grid, *fixed] if not isinstance(k, str)), None)
+    if bad_key is not None:
+        raise SweepError(
+            f"{where}: grid and set keys are dotted config keys (text), got the "
+            f"{type(bad_key).__name__} {str(bad_key)[:40]}"
+        )
+    if "seed" in grid or "seed" in fixed:
+        raise SweepError(f"{where}: set seeds with 'seeds', not in 'grid' or 'set'")
+    seeds = _seeds(g["seeds"], f"{where}: key 'seeds'") if "seeds" in g else top_seeds
+    return {"config": str(cfg_path), "grid": dict(grid), "set": dict(fixed), "seeds": seeds}
+
+
 def load_sweep(path: str | Path) -> Sweep:
     """Read and check a sweep file (see the module docstring)."""
     p = Path(path)
@@ -118,44 +154,7 @@ def load_sweep(path: str | Path) -> Sweep:
     if not isinstance(groups, list) or not groups:
         raise SweepError(f"{p}: key 'groups' must be a non-empty list")
     top_seeds = _seeds(data.get("seeds", 1), f"{p}: key 'seeds'")
-    parsed: list[dict[str, Any]] = []
-    for i, g in enumerate(groups):
-        where = f"{p}: groups[{i}]"
-        if not isinstance(g, Mapping):
-            raise SweepError(f"{where}: must be a mapping with key 'config'")
-        bad = sorted(set(g) - _GROUP_KEYS)
-        if bad:
-            raise SweepError(
-                f"{where}: unknown key '{bad[0]}' (known: {', '.join(sorted(_GROUP_KEYS))})"
-            )
-        cfg = g.get("config")
-        if not isinstance(cfg, str):
-            raise SweepError(f"{where}: key 'config' must be a path, got {cfg!r}")
-        cfg_path = Path(cfg)
-        if not cfg_path.exists() and (p.parent / cfg).exists():
-            cfg_path = p.parent / cfg
-        elif not cfg_path.exists():  # configs/NAME.yaml outside a checkout: the shipped file
-            cfg_path = find_config(cfg) or cfg_path
-        grid = g.get("grid") or {}
-        fixed = g.get("set") or {}
-        if not isinstance(grid, Mapping) or not all(
-            isinstance(v, list) and v for v in grid.values()
-        ):
-            raise SweepError(f"{where}: key 'grid' must map dotted keys to non-empty lists")
-        if not isinstance(fixed, Mapping):
-            raise SweepError(f"{where}: key 'set' must map dotted keys to values")
-        bad_key = next((k for k in [*grid, *fixed] if not isinstance(k, str)), None)
-        if bad_key is not None:
-            raise SweepError(
-                f"{where}: grid and set keys are dotted config keys (text), got the "
-                f"{type(bad_key).__name__} {str(bad_key)[:40]}"
-            )
-        if "seed" in grid or "seed" in fixed:
-            raise SweepError(f"{where}: set seeds with 'seeds', not in 'grid' or 'set'")
-        seeds = _seeds(g["seeds"], f"{where}: key 'seeds'") if "seeds" in g else top_seeds
-        parsed.append(
-            {"config": str(cfg_path), "grid": dict(grid), "set": dict(fixed), "seeds": seeds}
-        )
+    parsed = [_group(p, i, g, top_seeds) for i, g in enumerate(groups)]
     out = Path(data["out"])
     if out.exists() and not out.is_dir():
         raise SweepError(f"{p}: key 'out' is {out}, which is a file; give a folder")
