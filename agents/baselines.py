@@ -216,6 +216,9 @@ def run_baseline(
             "results/walk/baselines.py"
         )
     check_runnable(cfg)
+    from agents.preflight import check_budgets
+
+    check_budgets(cfg)  # before the folder exists, as for `creep train`
     run = Path(run_dir)
     if is_finished(run):
         raise RunError(f"{run} already holds a finished run; choose another --out")

@@ -37,6 +37,7 @@ from agents.checkpoints import latest_checkpoint, read_manifest, save_checkpoint
 from agents.config import RL_ALGOS, ExperimentConfig, check_runnable
 from agents.learn import Learned, final_evaluation, learn, make_vec_env, save_model
 from agents.models import algorithm_class, model_spec
+from agents.preflight import check_budgets
 from agents.runs import RunError, is_finished, lock_run, read_evaluation
 from creep_env.extras import require
 
@@ -84,6 +85,7 @@ def train(
         raise RunError(f"config algo is {cfg.algo!r}; use `creep baseline {cfg.algo}`")
     require("train", "training", "torch", "stable_baselines3")  # one line, not a traceback
     check_runnable(cfg)
+    check_budgets(cfg)  # limits of cost and floats no run can use, before the folder
     run = Path(run_dir)
     if is_finished(run) and not resume:
         raise RunError(f"{run} already holds a finished run; choose another --out")

@@ -650,6 +650,13 @@ def test_sigterm_during_a_ray_sweep_exits_130_quietly(tmp_path: Path) -> None:
                      "eval.n_grid": 100_000_000}, "eval.n_grid 100,000,000"),
         (["baseline", "cma"], {"baseline.cma_popsize": 100_000_000}, "MAX_CMA_POPSIZE"),
         (["baseline", "cma"], {"baseline.cma_sigma0": 1e300}, "baseline.cma_sigma0"),
+        # item 1: values that pass the types but fail once training starts
+        (["train"], {"ppo.clip_range": 1e308}, "'ppo.clip_range' is 1e+308"),
+        (["train"], {"ppo.vf_learning_rate": 1e300}, "MAX_ABS_FLOAT"),
+        (["train"], {"ppo.log_std_final": 1000.0}, "LOG_STD_RANGE"),
+        (["train"], {"ppo.log_std_init": -1000.0}, "LOG_STD_RANGE"),
+        (["train"], {"ppo.n_steps": 100_000_000}, "GiB"),
+        (["train"], {"env.id": "creep_env/CreepingGaitHexapod-v0"}, "batched"),
     ],
 )  # fmt: skip
 def test_config_budgets_are_checked_before_the_folder_exists(
