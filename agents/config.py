@@ -37,6 +37,7 @@ from typing import Any, Literal
 from creep_env.extras import needs_extra, require
 
 __all__ = [
+    "ACTIVATIONS",
     "WALK_ENV_ID",
     "BaselineConfig",
     "ConfigError",
@@ -47,6 +48,7 @@ __all__ = [
     "OffPolicyConfig",
     "PPOConfig",
     "RestartsConfig",
+    "algo_section",
     "applies",
     "apply_overrides",
     "buffer_bytes",
@@ -57,6 +59,8 @@ __all__ = [
     "dump_config",
     "load_config",
     "parse_override",
+    "sb3_parameters",
+    "sb3_value",
     "translate_legacy",
 ]
 
@@ -118,27 +122,36 @@ class EnvConfig:
     )
 
 
+_SB3_DOC = (
+    "SB3 keywords given in the section: the algorithm's constructor keywords and its "
+    "MlpPolicy's (policy_kwargs), flat, passed as they are (activation_fn by name); "
+    "what the section leaves out has SB3's default."
+)
+
+
 @dataclass
 class PPOConfig:
-    """Hyperparameters of stable-baselines3 PPO and A2C (names as in SB3 where they
-    exist; A2C refuses the PPO-only ones), and the options of ``agents.extensions``.
+    """The ``ppo`` section (``algo: ppo | a2c``): stable-baselines3 keywords passed
+    through, and our few run settings and extension options.
 
-    On the gait-formula env episodes last one step (a contextual bandit): the return is
-    the reward, and ``gamma`` and ``gae_lambda`` only decide how much of the value
-    estimate enters the advantage (the configs use 0). On the walking env episodes
-    have many decisions and both are the usual discount and GAE weight
-    (``configs/ppo_walk.yaml``).
+    Every key that is not a field of this class is an SB3 keyword of the chosen class
+    (``PPO`` or ``A2C``) or of its ``MlpPolicy`` (``net_arch``, ``activation_fn`` by name
+    'tanh' / 'relu', ``log_std_init``, ``ortho_init``, ``squash_output`` ...): checked
+    against their signatures on load, kept in ``sb3`` and passed as written; SB3's
+    defaults apply to what a config leaves out (``n_steps`` 2048, A2C's
+    ``learning_rate`` 7e-4 ...). The fields are ours: ``n_envs`` and ``lr_schedule``
+    (run settings) and the options of ``agents.extensions``. On the gait-formula env
+    episodes last one step (a contextual bandit): ``gamma`` and ``gae_lambda`` then only
+    decide how much of the value estimate enters the advantage; on the walking env they
+    are the usual discount and GAE weight (``configs/ppo_walk.yaml``).
     """
 
     n_envs: int = _f(64, "Environments stepped together (one vector env).", ge=1)
-    n_steps: int = _f(4, "Steps per environment per rollout (rollout = n_envs * n_steps).", ge=1)
-    batch_size: int = _f(64, "Minibatch size; must divide n_envs * n_steps.", ge=2)
-    n_epochs: int = _f(10, "Passes over each rollout.", ge=1)
-    learning_rate: float = _f(3e-4, "Adam step size (initial value with lr_schedule).", gt=0.0)
     lr_schedule: Literal["constant", "linear", "std"] = _f(
         "constant",
-        "'constant', 'linear' decay to 0 over total_steps, or 'std': proportional to the "
-        "scheduled exploration std (needs log_std_final; constant while the std is learned).",
+        "learning_rate's schedule: 'constant', 'linear' decay to 0 over total_steps, or "
+        "'std': proportional to the scheduled exploration std (needs log_std_final; "
+        "constant while the std is learned).",
     )
     vf_learning_rate: float | None = _f(
         None,
@@ -149,30 +162,11 @@ class PPOConfig:
     vf_lr_schedule: Literal["constant", "linear"] = _f(
         "linear", "With vf_learning_rate: 'constant', or 'linear' decay to 0 over total_steps."
     )
-    gamma: float = _f(
-        0.99,
-        "Discount per step (per unit of env time with discount_per_time); one-step "
-        "episodes: how much of the value estimate enters the advantage.",
-        ge=0.0,
-        le=1.0,
-    )
     discount_per_time: bool = _f(
         False,
         "Semi-Markov discount: gamma per unit of env time, gamma ** dt between decisions "
         "dt apart (the env reports info['dt']; agents.time_discount). False: per step.",
     )
-    gae_lambda: float = _f(
-        0.95,
-        "GAE lambda (one-step episodes: as gamma, only the value estimate's share).",
-        ge=0.0,
-        le=1.0,
-    )
-    clip_range: float = _f(0.2, "PPO ratio clip.", gt=0.0)
-    ent_coef: float = _f(0.0, "Entropy bonus coefficient.", ge=0.0)
-    vf_coef: float = _f(0.5, "Value loss coefficient.", ge=0.0)
-    max_grad_norm: float = _f(0.5, "Gradient norm clip.", gt=0.0)
-    normalize_advantage: bool = _f(True, "Normalise advantages per minibatch.")
-    log_std_init: float = _f(0.0, "Initial log standard deviation of the Gaussian policy.")
     log_std_final: float | None = _f(
         None,
         "Exploration schedule: the log std is not learned but moved linearly from "
@@ -186,49 +180,30 @@ class PPOConfig:
         ge=0.0,
         lt=1.0,
     )
-    net_arch: list[int] = _f([64, 64], "Hidden layer sizes of the policy and value nets.", ge=1)  # noqa: RUF009  (a field() with docs)
-    activation: Literal["tanh", "relu"] = _f("tanh", "Hidden activation.")
-    ortho_init: bool = _f(True, "Orthogonal initialisation (SB3 default).")
-    target_kl: float | None = _f(None, "Stop an update early past this KL (null: never).", gt=0.0)
-    use_sde: bool = _f(False, "State-dependent exploration (gSDE) instead of a fixed Gaussian.")
-    sde_sample_freq: int = _f(
-        -1, "gSDE: resample the noise matrix every k steps (-1: per rollout).", ge=-1
-    )
-    squash_output: bool = _f(False, "gSDE only: squash actions with tanh (else clipped).")
     bounded_mean: bool = _f(
         False, "The Gaussian's mean is tanh-bounded to [-1, 1] (samples still clipped)."
     )
+    sb3: dict[str, Any] = _f({}, _SB3_DOC)  # noqa: RUF009  (a field() with docs)
 
 
 @dataclass
 class OffPolicyConfig:
-    """Hyperparameters of stable-baselines3 TD3 and SAC (``algo: td3 | sac``); names as in
-    SB3. One-step episodes: ``gamma`` 0 makes the critic learn the reward itself."""
+    """The ``offpolicy`` section (``algo: td3 | sac``): stable-baselines3 keywords of
+    ``TD3`` or ``SAC`` and of its ``MlpPolicy`` passed through (as in ``PPOConfig``; SB3's
+    defaults apply to what it leaves out: ``gamma`` 0.99, TD3's ``net_arch`` [400, 300]
+    ...), and our run settings. One-step episodes: ``gamma`` 0 makes the critic learn
+    the reward itself."""
 
     n_envs: int = _f(4, "Environments stepped together (one vector env).", ge=1)
-    learning_rate: float = _f(1e-3, "Adam step size of actor and critic.", gt=0.0)
     lr_schedule: Literal["constant", "linear"] = _f(
-        "constant", "'constant', or 'linear' decay to 0 over total_steps."
+        "constant", "learning_rate's schedule: 'constant', or 'linear' decay to 0 over total_steps."
     )
-    buffer_size: int = _f(300_000, "Replay buffer size (transitions).", ge=1)
-    learning_starts: int = _f(1000, "Env steps of random actions before learning.", ge=0)
-    batch_size: int = _f(256, "Minibatch size of each gradient step.", ge=1)
-    train_freq: int = _f(1, "Vector-env steps between updates.", ge=1)
-    gradient_steps: int = _f(
-        -1, "Gradient steps per update (-1: one per env step collected).", ge=-1
+    action_noise: float | None = _f(
+        None,
+        "SB3's action_noise as the sd of a NormalActionNoise (null or 0: none, SB3's default).",
+        ge=0.0,
     )
-    tau: float = _f(0.005, "Polyak coefficient of the target networks.", gt=0.0, le=1.0)
-    gamma: float = _f(
-        0.0, "Discount (one-step episodes: 0, the critic is the reward).", ge=0.0, le=1.0
-    )
-    action_noise: float = _f(0.1, "TD3: sd of the Gaussian exploration noise (0: none).", ge=0.0)
-    policy_delay: int = _f(2, "TD3: critic updates per actor update.", ge=1)
-    target_policy_noise: float = _f(0.2, "TD3: target policy smoothing noise sd.", ge=0.0)
-    target_noise_clip: float = _f(0.5, "TD3: clip of the target smoothing noise.", ge=0.0)
-    ent_coef: float | None = _f(None, "SAC: entropy coefficient (null: learned, 'auto').", gt=0.0)
-    use_sde: bool = _f(False, "SAC: state-dependent exploration (gSDE).")
-    net_arch: list[int] = _f([256, 256], "Hidden layer sizes of actor and critic.", ge=1)  # noqa: RUF009  (a field() with docs)
-    activation: Literal["tanh", "relu"] = _f("relu", "Hidden activation.")
+    sb3: dict[str, Any] = _f({}, _SB3_DOC)  # noqa: RUF009  (a field() with docs)
 
 
 @dataclass
@@ -673,16 +648,20 @@ def _check_log(cfg: ExperimentConfig, source: str) -> None:
 
 
 def _check_on_policy(cfg: ExperimentConfig, source: str) -> None:
-    """PPO's rollout and minibatches, and gSDE's squashing."""
-    rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
-    if cfg.algo == "ppo" and rollout % cfg.ppo.batch_size:
+    """PPO's rollout and minibatches, and gSDE's squashing (SB3 itself only warns, or
+    fails once the model is built)."""
+    if cfg.algo not in ("ppo", "a2c") or sb3_parameters(cfg.algo) is None:
+        return
+    rollout = cfg.ppo.n_envs * int(sb3_value(cfg, "n_steps"))
+    batch = int(sb3_value(cfg, "batch_size")) if cfg.algo == "ppo" else 1
+    if rollout % batch:
         raise ConfigError(
-            f"{_where('ppo.batch_size', source)}: {cfg.ppo.batch_size} does not divide the "
+            f"{_where('ppo.batch_size', source)}: {batch} does not divide the "
             f"rollout n_envs * n_steps = {rollout}"
         )
     if cfg.algo == "ppo" and rollout < 2:
         raise ConfigError(f"{_where('ppo.n_envs', source)}: n_envs * n_steps must be >= 2")
-    if cfg.ppo.squash_output and not cfg.ppo.use_sde:
+    if sb3_value(cfg, "squash_output") and not sb3_value(cfg, "use_sde"):
         raise ConfigError(
             f"{_where('ppo.squash_output', source)}: needs ppo.use_sde: true (SB3 squashes "
             "only gSDE policies)"
@@ -692,7 +671,8 @@ def _check_on_policy(cfg: ExperimentConfig, source: str) -> None:
 def _check_extensions(cfg: ExperimentConfig, source: str) -> None:
     """The options of ``agents.extensions``: what each needs."""
     p = cfg.ppo
-    if p.bounded_mean and p.use_sde:
+    use_sde = bool(p.sb3.get("use_sde", False))  # SB3's default: False
+    if p.bounded_mean and use_sde:
         raise ConfigError(
             f"{_where('ppo.bounded_mean', source)}: is for the plain Gaussian policy, not "
             "with ppo.use_sde: true"
@@ -717,7 +697,7 @@ def _check_extensions(cfg: ExperimentConfig, source: str) -> None:
             f"{_where('ppo.vf_learning_rate', source)}: a separate value-net step size is "
             f"for algo: ppo, not {cfg.algo}"
         )
-    if p.log_std_final is not None and p.use_sde:
+    if p.log_std_final is not None and use_sde:
         raise ConfigError(
             f"{_where('ppo.log_std_final', source)}: the schedule is for the plain Gaussian "
             "policy; set ppo.use_sde: false or ppo.log_std_final: null"
@@ -731,38 +711,216 @@ SECTION_ALGOS: dict[str, tuple[str, ...]] = {
 }
 """The algorithms that read each algorithm section."""
 OWN_KEYS: dict[str, tuple[str, ...]] = {
-    **dict.fromkeys(
-        ("ppo.n_envs", "ppo.lr_schedule", "ppo.net_arch", "ppo.activation", "ppo.log_std_init"),
-        ("ppo", "a2c"),
-    ),
-    **dict.fromkeys(("ppo.ortho_init", "ppo.squash_output", "ppo.bounded_mean"), ("ppo", "a2c")),
+    **dict.fromkeys(("ppo.n_envs", "ppo.lr_schedule", "ppo.bounded_mean"), ("ppo", "a2c")),
     **dict.fromkeys(
         ("ppo.log_std_final", "ppo.log_std_anneal_start", "ppo.discount_per_time"), ("ppo", "a2c")
     ),
     **dict.fromkeys(("ppo.vf_learning_rate", "ppo.vf_lr_schedule"), ("ppo",)),
     **dict.fromkeys(
-        ("offpolicy.n_envs", "offpolicy.net_arch", "offpolicy.activation", "offpolicy.lr_schedule"),
-        OFF_POLICY_ALGOS,
+        ("offpolicy.n_envs", "offpolicy.lr_schedule", "offpolicy.action_noise"), OFF_POLICY_ALGOS
     ),
-    "offpolicy.action_noise": ("td3",),
     "baseline.batch_size": ("random",),
     "baseline.cma_popsize": ("cma",),
     "baseline.cma_sigma0": ("cma",),
 }
-"""Keys of the algorithm sections that are not SB3 keywords (run settings, policy
-keywords, extensions), with the algorithms they apply to; every other key of ``ppo``
-and ``offpolicy`` is an SB3 keyword, checked against the algorithm's signature."""
+"""Keys of the algorithm sections that are not SB3 keywords (run settings, extensions,
+``action_noise`` as a number), with the algorithms they apply to; every other key of
+``ppo`` and ``offpolicy`` is an SB3 keyword, checked against the signatures of the
+algorithm and its ``MlpPolicy`` (``sb3_parameters``)."""
+
+SET_BY_THE_RUN: dict[str, str] = {
+    "policy": "the run builds MlpPolicy",
+    "env": "the env section",
+    "policy_kwargs": "write the policy keywords flat in the section",
+    "seed": "the top-level seed",
+    "device": "runs train on the CPU",
+    "verbose": "--quiet",
+    "tensorboard_log": "log.tensorboard",
+    "_init_setup_model": "internal to SB3",
+    "observation_space": "the env",
+    "action_space": "the env",
+    "lr_schedule": "the section's lr_schedule",
+    "rollout_buffer_class": "a class, not a config value",
+    "replay_buffer_class": "a class, not a config value",
+    "features_extractor_class": "a class, not a config value",
+    "optimizer_class": "a class, not a config value",
+}
+"""SB3 keywords a config cannot pass, with why (the run sets them, or they take a class)."""
+ACTIVATIONS: dict[str, str] = {
+    "tanh": "Tanh",
+    "relu": "ReLU",
+    "elu": "ELU",
+    "leaky_relu": "LeakyReLU",
+    "gelu": "GELU",
+    "silu": "SiLU",
+}
+"""``activation_fn`` by name: the ``torch.nn`` class of each."""
 
 
-def _sb3_keywords(algo: str) -> frozenset[str] | None:
-    """The keyword names of SB3's class of ``algo`` (None: SB3 is not installed)."""
+_POSITIVE, _UNIT, _NON_NEGATIVE = {"gt": 0.0}, {"ge": 0.0, "le": 1.0}, {"ge": 0.0}
+SB3_RANGES: dict[str, dict[str, float]] = {
+    "learning_rate": _POSITIVE,
+    "clip_range": _POSITIVE,
+    "max_grad_norm": _POSITIVE,
+    "target_kl": _POSITIVE,
+    "gamma": _UNIT,
+    "gae_lambda": _UNIT,
+    "ent_coef": _NON_NEGATIVE,
+    "vf_coef": _NON_NEGATIVE,
+    "learning_starts": _NON_NEGATIVE,
+    **{key: {"ge": 1} for key in ("n_steps", "batch_size", "n_epochs", "buffer_size")},
+    **{key: {"ge": 1} for key in ("train_freq", "policy_delay")},
+    **{key: {"ge": -1} for key in ("gradient_steps", "sde_sample_freq")},
+    "tau": {"gt": 0.0, "le": 1.0},
+}
+"""Ranges of the SB3 keywords whose bad values SB3 does not catch itself with a clear
+message (checked on load; SB3's own value, its default, is never re-declared)."""
+
+
+@functools.cache
+def sb3_parameters(algo: str) -> dict[str, tuple[str, Any]] | None:
+    """``{keyword: (owner, SB3's default)}`` of the SB3 class of ``algo`` (owner
+    ``'algo'``) and of its ``MlpPolicy`` (owner ``'policy'``; the algorithm's own
+    ``use_sde`` wins), without ``SET_BY_THE_RUN`` (None: SB3 is not installed)."""
     import inspect
 
     try:
         import stable_baselines3 as sb3
     except ModuleNotFoundError:  # pragma: no cover - baselines-only installs
         return None
-    return frozenset(inspect.signature(getattr(sb3, algo.upper())).parameters)
+    cls = getattr(sb3, algo.upper())
+    out: dict[str, tuple[str, Any]] = {}
+    for owner, target in (("policy", cls.policy_aliases["MlpPolicy"]), ("algo", cls)):
+        for name, par in inspect.signature(target).parameters.items():
+            if name in SET_BY_THE_RUN or par.kind in (par.VAR_POSITIONAL, par.VAR_KEYWORD):
+                continue
+            out[name] = (owner, None if par.default is par.empty else par.default)
+    return out
+
+
+def algo_section(cfg: ExperimentConfig) -> PPOConfig | OffPolicyConfig:
+    """The algorithm section that ``cfg.algo`` reads (``ppo`` or ``offpolicy``)."""
+    return cfg.offpolicy if cfg.algo in OFF_POLICY_ALGOS else cfg.ppo
+
+
+def sb3_value(cfg: ExperimentConfig, key: str) -> Any:
+    """The SB3 keyword ``key`` of the run: as its algorithm section gives it, else SB3's
+    default for ``cfg.algo`` (KeyError: not a keyword of that algorithm)."""
+    given = algo_section(cfg).sb3
+    if key in given:
+        return given[key]
+    params = sb3_parameters(cfg.algo)
+    if params is None or key not in params:
+        raise KeyError(f"{key} is not a keyword of stable_baselines3.{cfg.algo.upper()}")
+    return params[key][1]
+
+
+def _sb3_plain(value: Any, path: str, source: str, depth: int = 0) -> None:
+    """An SB3 keyword's value from YAML: scalars, lists and string-keyed mappings
+    (``net_arch: {pi: [64], vf: [64]}``), three levels at most."""
+    if value is None or isinstance(value, bool | int | float | str):
+        return
+    if depth < 3 and isinstance(value, list) and len(value) <= 64:
+        for i, v in enumerate(value):
+            _sb3_plain(v, f"{path}[{i}]", source, depth + 1)
+        return
+    if depth < 3 and isinstance(value, Mapping) and all(isinstance(k, str) for k in value):
+        for k, v in value.items():
+            _sb3_plain(v, f"{path}.{k}", source, depth + 1)
+        return
+    raise ConfigError(f"{_where(path, source)}: not a plain YAML value ({type(value).__name__})")
+
+
+def _convert_sb3(key: str, value: Any, default: Any, path: str, source: str) -> Any:
+    """An SB3 keyword's value, typed by SB3's default where it has one (a bool, an
+    integer or a float; '3e-4' read as a number), else as written."""
+    bad = _Bad(path, source, type(default), value)
+    if key == "activation_fn":
+        if value not in ACTIVATIONS:
+            raise ConfigError(
+                f"{_where(path, source)}: {_short(value)} is not one of {', '.join(ACTIVATIONS)}"
+            )
+        return value
+    if key == "net_arch" and value is not None:
+        return _convert_net_arch(value, path, source)
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise bad
+        return value
+    if isinstance(default, int | float) and not isinstance(value, bool):
+        converted = _convert_scalar(value, type(default), bad, path, source)
+    else:
+        num = _as_number(value) if isinstance(value, str) else None
+        converted = value if num is None else num
+        _sb3_plain(converted, path, source)
+    _check_range(converted, SB3_RANGES.get(key, {}), path, source)
+    return converted
+
+
+def _convert_net_arch(value: Any, path: str, source: str) -> Any:
+    """``net_arch``: hidden layer sizes, a list (shared by the nets) or a mapping of
+    lists by net (``{pi: [...], vf: [...]}``, ``{pi: [...], qf: [...]}``)."""
+    if isinstance(value, Mapping):
+        return {str(k): _convert_net_arch(v, f"{path}.{k}", source) for k, v in value.items()}
+    sizes: list[int] = _convert(value, list[int], path, source)
+    _check_range(sizes, {"ge": 1}, path, source)
+    return sizes
+
+
+def _sb3_unknown(key: str, algos: Sequence[str], path: str, source: str) -> ConfigError:
+    """The one-line error of a key that no SB3 class of ``algos`` takes."""
+    import difflib
+
+    names = " or ".join(f"stable_baselines3.{a.upper()}" for a in algos)
+    if key in SET_BY_THE_RUN:
+        return ConfigError(f"{_where(path, source)}: set by the run ({SET_BY_THE_RUN[key]})")
+    known = set().union(*((sb3_parameters(a) or {}) for a in algos))
+    close = difflib.get_close_matches(key, sorted(known), n=1)
+    hint = f"; did you mean '{close[0]}'?" if close else ""
+    return ConfigError(
+        f"{source}: unknown key '{path}': not a keyword of {names} or its MlpPolicy "
+        f"(algo: {algos[0] if len(algos) == 1 else ', '.join(algos)}){hint}"
+    )
+
+
+_SECTIONS: dict[str, type[Any]] = {"ppo": PPOConfig, "offpolicy": OffPolicyConfig}
+"""The algorithm sections that pass SB3 keywords through, and their own fields."""
+
+
+def _split_sb3(data: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+    """``data`` with only the own keys in its algorithm sections, and the other keys
+    (SB3 keywords, checked once the algorithm is known) of each section."""
+    out, passed = dict(data), {}
+    for section, cls in _SECTIONS.items():
+        block = out.get(section)
+        if not isinstance(block, Mapping):
+            continue
+        own = {f.name for f in dataclasses.fields(cls)} - {"sb3"}
+        out[section] = {k: v for k, v in block.items() if k in own}
+        passed[section] = {k: v for k, v in block.items() if k not in own}
+    return out, passed
+
+
+def _check_sb3(cfg: ExperimentConfig, passed: Mapping[str, Mapping[str, Any]], source: str) -> None:
+    """Check each passed SB3 keyword against the signatures of the section's algorithm
+    (all of the section's algorithms when ``cfg.algo`` does not read it) and keep it,
+    typed, in the section's ``sb3``."""
+    for section, block in passed.items():
+        algos = (cfg.algo,) if cfg.algo in SECTION_ALGOS[section] else SECTION_ALGOS[section]
+        tables = [sb3_parameters(a) for a in algos]
+        kept: dict[str, Any] = {}
+        for key, value in block.items():
+            path = f"{section}.{key}"
+            if not isinstance(key, str):
+                raise ConfigError(f"{_where(path, source)}: a key must be a string")
+            if any(t is None for t in tables):  # pragma: no cover - no SB3: kept as written
+                kept[key] = value
+                continue
+            found = [t[key] for t in tables if t is not None and key in t]
+            if not found:
+                raise _sb3_unknown(key, algos, path, source)
+            kept[key] = _convert_sb3(key, value, found[0][1], path, source)
+        getattr(cfg, section).sb3 = kept
 
 
 def applies(algo: str, dotted: str) -> bool:
@@ -772,7 +930,7 @@ def applies(algo: str, dotted: str) -> bool:
         return False
     if not key or dotted in OWN_KEYS or section not in ("ppo", "offpolicy"):
         return algo in OWN_KEYS.get(dotted, (algo,))
-    names = _sb3_keywords(algo)
+    names = sb3_parameters(algo)
     return names is None or key in names
 
 
@@ -828,8 +986,10 @@ def _check_restarts(cfg: ExperimentConfig, source: str) -> None:
             f"candidate steps past it: candidates * select_at = {k * at} must be < "
             f"total_steps = {cfg.total_steps}"
         )
-    rollout = cfg.ppo.n_envs * cfg.ppo.n_steps
-    if cfg.algo in ("ppo", "a2c") and at % rollout:
+    if cfg.algo not in ("ppo", "a2c"):
+        return
+    rollout = cfg.ppo.n_envs * int(sb3_value(cfg, "n_steps"))
+    if at % rollout:
         raise ConfigError(
             f"{_where('restarts.select_at', source)}: {at} is not a whole number of "
             f"rollouts of n_envs * n_steps = {rollout} env steps"
@@ -842,6 +1002,27 @@ which the old config means what the current one does (the run folders of that ti
 recorded every key, at its default where unused)."""
 
 
+LEGACY_NAMES: dict[str, str] = {"activation": "activation_fn"}
+"""Keys of the algorithm sections renamed to SB3's name when SB3's keywords became
+passed through (issue 22), read under their old name in old run folders."""
+
+
+def _legacy_sb3_names(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``ppo`` and ``offpolicy`` sections of an old run folder's config in SB3's
+    names (``LEGACY_NAMES``), without the values that only meant SB3's default
+    (``offpolicy.ent_coef: null`` was SAC's 'auto')."""
+    out: dict[str, Any] = {}
+    for section in ("ppo", "offpolicy"):
+        block = data.get(section)
+        if not isinstance(block, Mapping):
+            continue
+        renamed = {LEGACY_NAMES.get(str(k), k): v for k, v in block.items()}
+        if section == "offpolicy" and renamed.get("ent_coef", "auto") is None:
+            del renamed["ent_coef"]
+        out[section] = renamed
+    return out
+
+
 def translate_legacy(data: Mapping[str, Any], source: str = "<config>") -> dict[str, Any]:
     """A config of an old run folder (its ``config.yaml``) in today's schema: the
     sections and keys its algorithm does not read dropped (the old code recorded them
@@ -852,6 +1033,7 @@ def translate_legacy(data: Mapping[str, Any], source: str = "<config>") -> dict[
         # every section: the config.yaml of a run folder written before issue 22, which
         # recorded the sections its algorithm does not read (at their defaults)
         algo = str(out.get("algo", ExperimentConfig.algo))
+        out.update(_legacy_sb3_names(out))
         for section in SECTION_ALGOS:
             if not applies(algo, section):
                 del out[section]
@@ -882,7 +1064,9 @@ def config_from_dict(data: Mapping[str, Any], source: str = "<config>") -> Exper
     if isinstance(env, Mapping) and env.get("beta_range") is not None and "beta" not in env:
         # a contextual config need not write ``beta: null``
         data = {**data, "env": {**env, "beta": None}}
+    data, passed = _split_sb3(data)
     cfg: ExperimentConfig = _build(ExperimentConfig, data, "", source)
+    _check_sb3(cfg, passed, source)
     _check_consistency(cfg, source)
     return cfg
 
@@ -906,9 +1090,10 @@ def config_to_dict(cfg: ExperimentConfig) -> dict[str, Any]:
         if not applies(cfg.algo, section):
             del out[section]
             continue
-        out[section] = {
-            k: v for k, v in out[section].items() if applies(cfg.algo, f"{section}.{k}")
-        }
+        block = out[section]
+        passed = block.pop("sb3", {})
+        out[section] = {k: v for k, v in block.items() if applies(cfg.algo, f"{section}.{k}")}
+        out[section].update(passed)  # the SB3 keywords the config gave, as given
     return out
 
 
@@ -1123,9 +1308,9 @@ def buffer_bytes(cfg: ExperimentConfig, obs_dim: int, act_dim: int) -> tuple[str
     scalars), TD3's and SAC's replay buffer (``buffer_size`` rows of two observations,
     the action and three scalars)."""
     if cfg.algo in OFF_POLICY_ALGOS:
-        rows = cfg.offpolicy.buffer_size
+        rows = int(sb3_value(cfg, "buffer_size"))
         return "offpolicy.buffer_size", 4 * rows * (2 * obs_dim + act_dim + 3)
-    rows = cfg.ppo.n_steps * cfg.ppo.n_envs
+    rows = int(sb3_value(cfg, "n_steps")) * cfg.ppo.n_envs
     return "ppo.n_steps", 4 * rows * (obs_dim + act_dim + 6)
 
 
@@ -1133,7 +1318,7 @@ def _check_memory(cfg: ExperimentConfig, env: Any, source: str) -> None:
     """Refuse a run whose buffers would take more than ``MEMORY_SHARE`` of the memory."""
     import os
 
-    if cfg.algo not in RL_ALGOS:
+    if cfg.algo not in RL_ALGOS or sb3_parameters(cfg.algo) is None:
         return
     try:
         total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")

@@ -38,7 +38,7 @@ ppo:
   log_std_final: -8.0        # std 0.14 -> 3.4e-4, as configs/ppo_raw.yaml
   target_kl: 0.02
   net_arch: [64, 64]
-  activation: relu
+  activation_fn: relu
 log:
   eval_every: 16384
   checkpoint_every: 65536

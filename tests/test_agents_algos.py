@@ -27,8 +27,12 @@ ppo:
   net_arch: [16, 16]
 offpolicy:
   n_envs: 4
+  learning_rate: 1.0e-3
+  buffer_size: 300_000
   learning_starts: 64
   batch_size: 32
+  gradient_steps: -1
+  gamma: 0.0
   net_arch: [16, 16]
 log:
   eval_every: 128
@@ -45,6 +49,10 @@ def config(tmp_path: Path, algo: str) -> Path:
 
     data = yaml.safe_load(TINY.format(algo=algo))
     del data["offpolicy" if algo in ("ppo", "a2c") else "ppo"]
+    if algo == "a2c":  # as PPO: one step size, GAE and normalised advantages (not A2C's)
+        data["ppo"] |= {"learning_rate": 3e-4, "gae_lambda": 0.95, "normalize_advantage": True}
+    if algo == "td3":
+        data["offpolicy"]["action_noise"] = 0.1
     p = tmp_path / f"{algo}.yaml"
     p.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     return p

@@ -115,7 +115,7 @@ def test_yaml_exponents_and_underscores_are_numbers(tmp_path: Path) -> None:
         write(tmp_path, "total_steps: 1e6\nppo:\n  learning_rate: 3e-4\n  n_envs: 1_024\n")
     )
     assert cfg.total_steps == 1_000_000 and isinstance(cfg.total_steps, int)
-    assert cfg.ppo.learning_rate == pytest.approx(3e-4)
+    assert cfg.ppo.sb3["learning_rate"] == pytest.approx(3e-4)
     assert cfg.ppo.n_envs == 1024
     with pytest.raises(ConfigError, match="total_steps"):
         load_config(write(tmp_path, "total_steps: 1.5e3x\n", "b.yaml"))
@@ -138,7 +138,7 @@ def test_contextual_grid_and_overrides(tmp_path: Path) -> None:
     assert cfg.env.beta is None and cfg.contextual
     grid = cfg.eval_betas()
     assert len(grid) == 12 and grid[0] == 0.76 and grid[-1] == 0.98
-    assert cfg.seed == 3 and cfg.ppo.net_arch == [32, 32]
+    assert cfg.seed == 3 and cfg.ppo.sb3["net_arch"] == [32, 32]
     assert cfg.env_kwargs()["beta_range"] == (0.76, 0.98)
     with pytest.raises(ConfigError, match=r"--set.*ppo\.oops"):
         load_config(p, {"ppo.oops": 1})
@@ -181,7 +181,9 @@ def test_every_config_key_is_documented() -> None:
         out = []
         hints = typing.get_type_hints(cls)
         for f in dataclasses.fields(cls):
-            if dataclasses.is_dataclass(hints[f.name]):
+            if f.name == "sb3":  # the SB3 keywords passed through: one row per section
+                out.append(f"{prefix}<SB3 keyword>")
+            elif dataclasses.is_dataclass(hints[f.name]):
                 out += keys(hints[f.name], f"{prefix}{f.name}.")
             else:
                 out.append(f"{prefix}{f.name}")

@@ -16,6 +16,9 @@ from train_configs import tiny_yaml
 from agents.config import ConfigError, applies, config_from_dict, config_to_dict, load_config
 from creep_env.cli import main
 
+A2C = "stable_baselines3.A2C"
+REFUSED = r"does not|not a keyword|it is for|is for algo|set by the run|not one of"
+
 
 def _write(tmp_path: Path, changes: dict[str, Any]) -> Path:
     path = tmp_path / "c.yaml"
@@ -26,8 +29,8 @@ def _write(tmp_path: Path, changes: dict[str, Any]) -> Path:
 @pytest.mark.parametrize(
     ("changes", "needle"),
     [
-        ({"algo": "a2c", "ppo.batch_size": None}, "ppo.n_epochs': does not apply to algo: a2c"),
-        ({"algo": "a2c", "ppo.n_epochs": None}, "ppo.batch_size': does not apply to algo: a2c"),
+        ({"algo": "a2c", "ppo.batch_size": None}, "'ppo.n_epochs': not a keyword of " + A2C),
+        ({"algo": "a2c", "ppo.n_epochs": None}, "'ppo.batch_size': not a keyword of " + A2C),
         ({"algo": "sac"}, "algo: sac does not read the ppo section"),
         (
             {
@@ -46,7 +49,12 @@ def _write(tmp_path: Path, changes: dict[str, Any]) -> Path:
             {"ppo": None, "algo": "sac", "offpolicy.policy_delay": 2},
             "not a keyword of stable_baselines3.SAC",
         ),
-        ({"ppo": None, "algo": "sac", "offpolicy.action_noise": 0.1}, "it is for td3"),
+        (
+            {"ppo": None, "algo": "td3", "offpolicy.activation": "relu"},
+            "did you mean 'activation_fn'?",
+        ),
+        ({"ppo.seed": 3}, "'ppo.seed': set by the run (the top-level seed)"),
+        ({"ppo.activation_fn": "sigmoid"}, "'ppo.activation_fn': 'sigmoid' is not one of"),
         ({"baseline.cma_popsize": 8}, "algo: ppo does not read the baseline section"),
     ],
 )
@@ -54,7 +62,7 @@ def test_inapplicable_keys_are_one_line_errors(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], changes: dict[str, Any], needle: str
 ) -> None:
     path = _write(tmp_path, changes)
-    with pytest.raises(ConfigError, match=r"does not|not a keyword|it is for|is for algo"):
+    with pytest.raises(ConfigError, match=REFUSED):
         load_config(path)
     assert main(["train", "--config", str(path), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     err = capsys.readouterr().err
@@ -106,3 +114,37 @@ def test_run_time_limits_fail_before_the_folder_exists(
     assert main(["train", "--config", str(path), "--out", str(run), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and needle in err and not run.exists()
+
+
+def test_sb3_keywords_pass_through_with_sb3_defaults() -> None:
+    from agents.config import sb3_value
+    from agents.extensions import Clock
+    from agents.models import sb3_kwargs
+
+    data = {"name": "x", "algo": "a2c", "env": {"beta": 0.9}}
+    data["ppo"] = {"n_steps": "1e1", "net_arch": [8], "activation_fn": "relu", "use_sde": True}
+    cfg = config_from_dict(data)
+    assert cfg.ppo.sb3 == {"n_steps": 10, "net_arch": [8], "activation_fn": "relu", "use_sde": True}
+    assert sb3_value(cfg, "learning_rate") == 7e-4  # A2C's own default, not PPO's
+    assert sb3_value(cfg, "gae_lambda") == 1.0
+    kwargs = sb3_kwargs(cfg, Clock(horizon=100), action_dim=2)
+    assert kwargs["n_steps"] == 10 and kwargs["use_sde"] is True and "net_arch" not in kwargs
+    assert kwargs["policy_kwargs"]["net_arch"] == [8]
+    assert kwargs["policy_kwargs"]["activation_fn"].__name__ == "ReLU"
+    assert kwargs["learning_rate"](1.0) == 7e-4  # on the run's clock
+    assert config_to_dict(cfg)["ppo"]["n_steps"] == 10  # recorded as given
+
+
+@pytest.mark.parametrize(
+    ("block", "needle"),
+    [
+        ({"net_arch": [64, 0]}, "'ppo.net_arch': 0 is out of range"),
+        ({"gamma": 1.5}, "'ppo.gamma': 1.5 is out of range"),
+        ({"ortho_init": 1}, "'ppo.ortho_init': expected bool"),
+        ({"n_steps": 2.5}, "'ppo.n_steps': expected int"),
+    ],
+)
+def test_sb3_values_are_typed_by_sb3_defaults(block: dict[str, Any], needle: str) -> None:
+    with pytest.raises(ConfigError) as err:
+        config_from_dict({"name": "x", "env": {"beta": 0.9}, "ppo": block})
+    assert needle in str(err.value)

@@ -43,5 +43,5 @@ def test_legacy_config_loads_as_a_config_file() -> None:
     from agents.config import config_to_dict, load_config
 
     cfg = load_config(LEGACY / "config.yaml")  # every section recorded, unused ones too
-    assert cfg.algo == "ppo" and cfg.ppo.net_arch == [8]
+    assert cfg.algo == "ppo" and cfg.ppo.sb3["net_arch"] == [8]
     assert "offpolicy" not in config_to_dict(cfg)

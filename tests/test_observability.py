@@ -32,7 +32,8 @@ def _config(tmp_path: Path, algo: str) -> Path:
     changes: dict[str, Any] = {"algo": algo, "log.tensorboard": True}
     if algo in ("sac", "td3"):
         changes |= {"ppo": None, "total_steps": 256}
-        changes |= {"offpolicy": {"n_envs": 4, "learning_starts": 64, "net_arch": [16]}}
+        off = {"n_envs": 4, "learning_starts": 64, "gamma": 0.0, "gradient_steps": -1}
+        changes |= {"offpolicy": {**off, "buffer_size": 300_000, "net_arch": [16]}}
     if algo == "a2c":
         changes |= {"ppo.batch_size": None, "ppo.n_epochs": None}
     if algo == "random":

@@ -48,11 +48,12 @@ def test_candidate_seeds_are_distinct_and_reproducible() -> None:
     from agents.restarts import candidate_config, candidate_seeds
 
     restarts = {"candidates": 4, "select_at": 256}
-    cfg = config_from_dict({"restarts": restarts, "seed": 7})
+    ppo = {"n_steps": 4}  # rollouts of 64 * 4 = 256 env steps
+    cfg = config_from_dict({"restarts": restarts, "seed": 7, "ppo": ppo})
     seeds = candidate_seeds(cfg)
     assert seeds == candidate_seeds(cfg) and len(set(seeds)) == 4
     assert all(0 <= s < 2**32 for s in seeds)
-    assert candidate_seeds(config_from_dict({"restarts": restarts})) != seeds
+    assert candidate_seeds(config_from_dict({"restarts": restarts, "ppo": ppo})) != seeds
     sub = candidate_config(cfg, seeds[1])
     assert sub.seed == seeds[1] and sub.restarts.candidates == 1
     assert sub.total_steps == cfg.total_steps - 3 * 256

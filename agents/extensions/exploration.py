@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
+from agents.config import sb3_value
 from agents.extensions import Clock, ClockedSchedule, Extension, ModelSpec
 
 if TYPE_CHECKING:
@@ -52,7 +53,7 @@ def scheduled_log_std(cfg: ExperimentConfig, env_steps: int, origin: Any = None)
     s0 = anneal_start_steps(cfg)
     if env_steps < s0:
         return None
-    start = p.log_std_init if origin is None else origin
+    start = float(sb3_value(cfg, "log_std_init")) if origin is None else origin
     frac = min(1.0, (env_steps - s0) / (cfg.total_steps - s0))
     return start + (p.log_std_final - start) * frac
 
@@ -93,10 +94,11 @@ class ExplorationSchedule(Extension):
     def learning_rate(self) -> Any:
         """``lr_schedule: std``: the step size proportional to the scheduled std."""
         p = self.cfg.ppo
+        rate = float(sb3_value(self.cfg, "learning_rate"))
         if p.log_std_anneal_start > 0.0:
-            return ClockedSchedule(LateStdLR(p.learning_rate, self.cfg, self), self.clock)
+            return ClockedSchedule(LateStdLR(rate, self.cfg, self), self.clock)
         assert p.log_std_final is not None
-        value, span = p.learning_rate, p.log_std_final - p.log_std_init
+        value, span = rate, p.log_std_final - float(sb3_value(self.cfg, "log_std_init"))
         return ClockedSchedule(lambda r: value * math.exp(span * (1.0 - r)), self.clock)
 
     def adjust(self, spec: ModelSpec) -> None:

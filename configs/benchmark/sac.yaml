@@ -16,6 +16,7 @@ offpolicy:
   gradient_steps: 1
   gamma: 0.0
   net_arch: [64, 64]
+  buffer_size: 300000
 log:
   eval_every: 256
   checkpoint_every: 0

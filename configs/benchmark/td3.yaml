@@ -16,6 +16,8 @@ offpolicy:
   gradient_steps: 1
   gamma: 0.0
   net_arch: [64, 64]
+  buffer_size: 300000
+  action_noise: 0.1
 log:
   eval_every: 256
   checkpoint_every: 0

@@ -19,7 +19,7 @@ $C evaluate $R/ppo_raw_contextual_first/default/seed_0 --beta 0.76 0.87 0.98 --o
 $C evaluate "$R/ppo_raw_contextual_first/log_std_final=-6.0/seed_0" --out results/raw/gait_contextual_std6
 $P results/raw/kink.py "$R/ppo_raw/beta=0.9,log_std_final=None"/seed_* $R/ppo_raw/beta=0.9/seed_* \
   > results/raw/kink.md
-$P results/raw/bow.py --every 3 "$K/ppo_raw_contextual/activation=tanh/seed_0" \
+$P results/raw/bow.py --every 3 "$K/ppo_raw_contextual/activation_fn=tanh/seed_0" \
   $K/ppo_raw_contextual/default/seed_0 > results/raw/bow.md
 $P results/raw/kink.py --beta 0.76 $K/ppo_raw_contextual/default/seed_* > results/raw/kink_076.md
 $C evaluate $K/ppo_raw_contextual/default/seed_0 --out results/raw/gait_contextual_relu

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.config import load_config
+from agents.config import load_config, sb3_value
 from creep_env.envs.walk import CreepingGaitWalkEnv
 
 STDS_PAST = 4.0
@@ -59,7 +59,7 @@ def one_run(run: Path) -> dict[str, Any]:
     return {
         "run": run.name,
         "beta": cfg.env.beta,
-        "gae_lambda": cfg.ppo.gae_lambda,
+        "gae_lambda": sb3_value(cfg, "gae_lambda"),
         "ratio": float(evaluation["ratio_min"]),
         "warmup": (sum(f for f, w in zip(frozen, warm, strict=True) if w), sum(warm)),
         "window": (

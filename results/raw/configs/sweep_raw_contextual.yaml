@@ -11,4 +11,4 @@ groups:
   # ablation: tanh hidden units (as results/raw/configs/ppo_raw_contextual_first.yaml), the rest
   # unchanged
   - config: configs/ppo_raw_contextual.yaml
-    grid: {ppo.activation: [tanh]}
+    grid: {ppo.activation_fn: [tanh]}
