@@ -4,7 +4,10 @@ One ``ExperimentConfig`` describes one run (a PPO training or a baseline) from t
 environment to the evaluation; the YAML files in ``configs/`` are instances of it.
 Every field has a type, a default, a docstring (the ``doc`` metadata) and, where it
 matters, a range; ``load_config`` rejects unknown keys, wrong types and values out of
-range with one line that names the key and the file.
+range with one line that names the key and the file. The algorithm sections (``ppo``,
+``offpolicy``) are the exception: besides their few fields they pass stable-baselines3's
+keywords through, checked against the SB3 class's and its policy's signatures and left
+at SB3's defaults where a config does not give them (``PPOConfig``, ``sb3_value``).
 
 YAML 1.1 (PyYAML) reads ``1e6`` and ``3e-4`` as *strings* (a float needs a dot:
 ``1.0e+6``). Numeric fields therefore accept such strings explicitly, and an integer
@@ -1007,10 +1010,11 @@ LEGACY_NAMES: dict[str, str] = {"activation": "activation_fn"}
 passed through (issue 22), read under their old name in old run folders."""
 
 
-def _legacy_sb3_names(data: Mapping[str, Any]) -> dict[str, Any]:
+def _legacy_sb3_names(data: Mapping[str, Any], algo: str) -> dict[str, Any]:
     """The ``ppo`` and ``offpolicy`` sections of an old run folder's config in SB3's
     names (``LEGACY_NAMES``), without the values that only meant SB3's default
-    (``offpolicy.ent_coef: null`` was SAC's 'auto')."""
+    (``offpolicy.ent_coef: null`` was SAC's 'auto') or that ``algo`` ignored then
+    (``offpolicy.action_noise`` was TD3's only)."""
     out: dict[str, Any] = {}
     for section in ("ppo", "offpolicy"):
         block = data.get(section)
@@ -1019,6 +1023,8 @@ def _legacy_sb3_names(data: Mapping[str, Any]) -> dict[str, Any]:
         renamed = {LEGACY_NAMES.get(str(k), k): v for k, v in block.items()}
         if section == "offpolicy" and renamed.get("ent_coef", "auto") is None:
             del renamed["ent_coef"]
+        if section == "offpolicy" and algo != "td3":
+            renamed.pop("action_noise", None)
         out[section] = renamed
     return out
 
@@ -1033,7 +1039,7 @@ def translate_legacy(data: Mapping[str, Any], source: str = "<config>") -> dict[
         # every section: the config.yaml of a run folder written before issue 22, which
         # recorded the sections its algorithm does not read (at their defaults)
         algo = str(out.get("algo", ExperimentConfig.algo))
-        out.update(_legacy_sb3_names(out))
+        out.update(_legacy_sb3_names(out, algo))
         for section in SECTION_ALGOS:
             if not applies(algo, section):
                 del out[section]

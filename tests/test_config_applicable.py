@@ -148,3 +148,15 @@ def test_sb3_values_are_typed_by_sb3_defaults(block: dict[str, Any], needle: str
     with pytest.raises(ConfigError) as err:
         config_from_dict({"name": "x", "env": {"beta": 0.9}, "ppo": block})
     assert needle in str(err.value)
+
+
+def test_old_run_folders_translate_to_sb3_names() -> None:
+    from agents.config import translate_legacy
+
+    sections = {"ppo": {"activation": "relu"}, "baseline": {}, "restarts": {}}
+    off = {"activation": "tanh", "ent_coef": None, "action_noise": 0.1, "buffer_size": 8}
+    data = {"algo": "sac", **sections, "offpolicy": off}
+    out = translate_legacy(data)
+    assert out["offpolicy"] == {"activation_fn": "tanh", "buffer_size": 8} and "ppo" not in out
+    ppo = translate_legacy({**data, "algo": "ppo"})["ppo"]
+    assert ppo == {"activation_fn": "relu"}
