@@ -30,6 +30,7 @@ __all__ = [
     "RAW_ENV_ID",
     "SCORED_IDS",
     "TASK_KWARGS",
+    "TERRAIN_ENV_ID",
     "WALK_ENV_ID",
     "register_envs",
 ]
@@ -41,6 +42,8 @@ HEXAPOD_ENV_ID = "creep_env/CreepingGaitHexapod-v0"
 MUJOCO_ENV_ID = "creep_env/CreepingGaitMujoco-v0"
 WALK_ENV_ID = "creep_env/CreepingGaitWalk-v0"
 """Walking step by step (``docs/walk.md``): not a gait-design task, so not in ENV_IDS."""
+TERRAIN_ENV_ID = "creep_env/CreepingGaitTerrain-v0"
+"""Walking over ground with holes (``docs/terrain.md``): not in ENV_IDS or SCORED_IDS."""
 
 _FORMULA = "creep_env.envs.creeping_gait:CreepingGaitEnv"
 _VECTOR = "creep_env.envs.vector:CreepingGaitVectorEnv"
@@ -81,6 +84,8 @@ def register_envs() -> None:
                 max_episode_steps=None,
                 kwargs=dict(TASK_KWARGS[env_id]),
             )
+    if TERRAIN_ENV_ID not in registry:
+        gym.register(id=TERRAIN_ENV_ID, entry_point="creep_env.envs.terrain:CreepingGaitTerrainEnv")
     if WALK_ENV_ID not in registry:
         gym.register(
             id=WALK_ENV_ID,
