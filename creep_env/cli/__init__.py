@@ -26,6 +26,7 @@ _COMMAND_MODULES = (
     "creep_env.cli.physics",
     "creep_env.cli.sweep",
     "creep_env.cli.walk",
+    "creep_env.cli.terrain",
 )
 
 
