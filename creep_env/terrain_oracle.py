@@ -18,7 +18,8 @@ LP is solved again by the dual simplex with tight tolerances (its duality gap is
 reported), so the decisions replay in the env to about 1e-12 (``replay_plan``).
 
 Certified: the optimum over creeping walks with at most ``steps - 1`` lift-offs before
-the window ends (the last step is required to start after it). For ``warmup = 0`` on a
+the window ends (the last step is required to start after it) and no event within
+``HORIZON_GAP`` (1e-6) of the window's end. For ``warmup = 0`` on a
 quadruped, every walk with a positive score creeps, so a positive value is then the
 optimum over every decision sequence the env allows.
 """
@@ -36,10 +37,22 @@ from numpy.typing import NDArray
 from creep_env.geometry import LegGeometry
 from creep_env.terrain import Terrain, TerrainError, track_of
 
-__all__ = ["DEFAULT_STEPS", "OracleResult", "PlanStep", "replay_plan", "solve_terrain"]
+__all__ = [
+    "DEFAULT_STEPS",
+    "HORIZON_GAP",
+    "OracleResult",
+    "PlanStep",
+    "replay_plan",
+    "solve_terrain",
+]
 
 DEFAULT_STEPS = 32
 """Default number of step slots (the last one starts after the window)."""
+HORIZON_GAP = 1e-6
+"""No event of a plan lies within this of the window's end: the env ends the episode
+at the first decision at or after it without an event tolerance, so an event due at
+the end itself may, by rounding, be taken 1e-15 before it and score a piece of that
+length (with a foot lifted at that instant, a different support)."""
 
 
 @dataclass(frozen=True)
@@ -239,8 +252,9 @@ def _slot_rows(
     for e_const, w, h in ((0.0, v.w_lift[k], v.h_lift[k]), (sw, v.w_land[k], v.h_land[k])):
         m.le({lk: -1.0, w: big}, big - warmup + e_const)  # w=1 -> l + c >= warmup
         m.le({lk: 1.0, w: -big}, warmup - e_const)  # w=0 -> l + c <= warmup
-        m.le({lk: 1.0, h: big}, horizon + big - e_const)  # h=1 -> l + c <= horizon
-        m.le({lk: -1.0, h: -big}, -horizon + e_const)  # h=0 -> l + c >= horizon
+        # h=1 -> l + c <= horizon - gap ; h=0 -> l + c >= horizon + gap
+        m.le({lk: 1.0, h: big}, horizon - HORIZON_GAP + big - e_const)
+        m.le({lk: -1.0, h: -big}, -horizon - HORIZON_GAP + e_const)
     m.le({v.w_land[k - 1]: 1.0, v.w_lift[k]: -1.0}, 0.0)
     m.le({v.w_lift[k]: 1.0, v.w_land[k]: -1.0}, 0.0)
     m.le({v.h_lift[k]: 1.0, v.h_land[k - 1]: -1.0}, 0.0)
