@@ -229,7 +229,7 @@ def _build(
     m.ub[hl[K]] = 0.0  # the last slot starts after the window
     v = _Vars(s, lift, legs, land, pos, wl, wd, hl, hd)
     for k in range(1, K + 1):
-        _slot_rows(m, v, k, terrain, lo, hi, sw, warmup, horizon, big)
+        _slot_rows(m, v, k, terrain, lo, hi, sw, warmup, horizon, big, t_max + sw + 1.0)
     # the unused slot 0 (indices kept 1-based): pin it
     m.ub[lift[0]] = 0.0
     for j in [*legs[0], land[0], wl[0], hl[0]]:
@@ -240,7 +240,7 @@ def _build(
 
 def _slot_rows(
     m: _Model, v: _Vars, k: int, terrain: Terrain, lo: list[float], hi: list[float],
-    sw: float, warmup: float, horizon: float, big: float,
+    sw: float, warmup: float, horizon: float, big: float, big_t: float,
 ) -> None:  # fmt: skip
     """Every row of slot k: timing, window flags, leg choice, landing, workspaces, margins."""
     n = len(lo)
@@ -248,13 +248,15 @@ def _slot_rows(
     if k > 1:
         m.le({v.lift[k - 1]: 1.0, lk: -1.0}, -sw)  # l_{k-1} + sw <= l_k
     m.eq(dict.fromkeys(z, 1.0), 1.0)
-    # window flags: w = [event >= warmup], h = [event <= horizon], monotone
+    # window flags: w = [event >= warmup], h = [event <= horizon], monotone; an event
+    # time is in [0, t_max + sw], so this M is enough
+    bt = big_t
     for e_const, w, h in ((0.0, v.w_lift[k], v.h_lift[k]), (sw, v.w_land[k], v.h_land[k])):
-        m.le({lk: -1.0, w: big}, big - warmup + e_const)  # w=1 -> l + c >= warmup
-        m.le({lk: 1.0, w: -big}, warmup - e_const)  # w=0 -> l + c <= warmup
+        m.le({lk: -1.0, w: bt}, bt - warmup + e_const)  # w=1 -> l + c >= warmup
+        m.le({lk: 1.0, w: -bt}, warmup - e_const)  # w=0 -> l + c <= warmup
         # h=1 -> l + c <= horizon - gap ; h=0 -> l + c >= horizon + gap
-        m.le({lk: 1.0, h: big}, horizon - HORIZON_GAP + big - e_const)
-        m.le({lk: -1.0, h: -big}, -horizon - HORIZON_GAP + e_const)
+        m.le({lk: 1.0, h: bt}, horizon - HORIZON_GAP + bt - e_const)
+        m.le({lk: -1.0, h: -bt}, -horizon - HORIZON_GAP + e_const)
     m.le({v.w_land[k - 1]: 1.0, v.w_lift[k]: -1.0}, 0.0)
     m.le({v.w_lift[k]: 1.0, v.w_land[k]: -1.0}, 0.0)
     m.le({v.h_lift[k]: 1.0, v.h_land[k - 1]: -1.0}, 0.0)
