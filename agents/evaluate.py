@@ -172,6 +172,19 @@ def _is_success(task: Any, beta: float, seq: str, margin: float, opt: float, fra
     return seq in best_sequences(task, beta) and margin >= frac * opt
 
 
+def _feasible_margin(task: Any, gait: GaitFormula) -> float:
+    """The gait's minimum longitudinal margin, ``-inf`` where it interferes (Eq. 50-51)
+    in a body whose same-side workspaces overlap: the environment's reward, unfloored
+    (``GaitTask.check_interference``), so that a curve row, a restart's selection and
+    "steps to 99%" never credit an infeasible gait."""
+    m = min_longitudinal_margin(gait)
+    if getattr(task, "check_interference", False) and task.interferes(
+        gait.beta[0], list(gait.gamma), list(gait.phi)
+    ):
+        return -math.inf
+    return m
+
+
 def curve_point(
     source: GaitSource, task: Any, betas: Sequence[float], cfg: ExperimentConfig
 ) -> dict[str, Any]:
@@ -180,7 +193,7 @@ def curve_point(
     gaits = source.gaits(task, betas)
     margins, ratios, seqs, ok = [], [], [], True
     for b, g in zip(betas, gaits, strict=True):
-        m = min_longitudinal_margin(g)
+        m = _feasible_margin(task, g)
         opt = _optimum(task, float(b))
         margins.append(max(m, task.margin_floor))
         ratios.append(max(m / opt, RATIO_FLOOR))
