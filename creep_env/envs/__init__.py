@@ -22,6 +22,9 @@ from typing import Any
 import gymnasium as gym
 
 __all__ = [
+    "BODY_ENV_ID",
+    "BODY_ENV_IDS",
+    "BODY_HEXAPOD_ENV_ID",
     "CONTEXT_ENV_ID",
     "ENV_ID",
     "ENV_IDS",
@@ -41,6 +44,15 @@ HEXAPOD_ENV_ID = "creep_env/CreepingGaitHexapod-v0"
 MUJOCO_ENV_ID = "creep_env/CreepingGaitMujoco-v0"
 WALK_ENV_ID = "creep_env/CreepingGaitWalk-v0"
 """Walking step by step (``docs/walk.md``): not a gait-design task, so not in ENV_IDS."""
+BODY_ENV_ID = "creep_env/CreepingGaitBody-v0"
+BODY_HEXAPOD_ENV_ID = "creep_env/CreepingGaitBodyHexapod-v0"
+BODY_ENV_IDS = (BODY_ENV_ID, BODY_HEXAPOD_ENV_ID)
+"""Body-conditioned gait design (``creep_env.envs.body``, issue 26): a body drawn per
+episode. Not in ENV_IDS yet (no normalised scores)."""
+_BODY_KWARGS: dict[str, dict[str, Any]] = {
+    BODY_ENV_ID: {"n_legs": 4},
+    BODY_HEXAPOD_ENV_ID: {"n_legs": 6},
+}
 
 _FORMULA = "creep_env.envs.creeping_gait:CreepingGaitEnv"
 _VECTOR = "creep_env.envs.vector:CreepingGaitVectorEnv"
@@ -80,6 +92,14 @@ def register_envs() -> None:
                 vector_entry_point=vector,
                 max_episode_steps=None,
                 kwargs=dict(TASK_KWARGS[env_id]),
+            )
+    for env_id in BODY_ENV_IDS:
+        if env_id not in registry:
+            gym.register(
+                id=env_id,
+                entry_point="creep_env.envs.body:CreepingGaitBodyEnv",
+                max_episode_steps=None,
+                kwargs=dict(_BODY_KWARGS[env_id]),
             )
     if WALK_ENV_ID not in registry:
         gym.register(
