@@ -65,3 +65,18 @@ def test_bad_arguments_say_what_is_wrong() -> None:
         venv = CreepingGaitBodyVectorEnv(4)
         venv.reset(seed=0)
         venv.step(np.zeros((3, 11), dtype=np.float32))
+
+
+def test_sb3_adapter_steps_and_reports_the_body() -> None:
+    pytest.importorskip("stable_baselines3")
+    from creep_env.envs.body_sb3 import CreepingGaitBodySB3VecEnv
+
+    venv = CreepingGaitBodySB3VecEnv(num_envs=8, n_legs=6, key_actions="free")
+    venv.seed(4)
+    obs = venv.reset()
+    assert obs.shape == (8, 4)
+    venv.step_async(np.zeros((8, 17), dtype=np.float32))
+    obs2, rewards, dones, infos = venv.step_wait()
+    assert dones.all() and rewards.dtype == np.float32 and obs2.shape == (8, 4)
+    assert np.allclose(infos[0]["terminal_observation"], obs[0])
+    assert {"hip_spacing", "reach", "half_width", "sequence", "interference"} <= set(infos[0])
