@@ -17,6 +17,8 @@ $C evaluate $E/ppo_ordered/beta=0.85/seed_0 --out results/gait_fixed_beta
 $C evaluate $E/ppo_contextual/default/seed_0 --beta 0.76 0.87 0.98 --out results/gait_contextual
 sh results/hexapod/make.sh
 sh results/insects/make.sh
+# Gaits that follow the body (issue 26; results/bodies/README.md, docs/bodies.md)
+sh results/bodies/make.sh
 # MuJoCo physics (issue 14; docs/physics.md): optimal gaits walked, Theorem 1 probes,
 # the validity map, the physics reward against the kinematic one
 P=.venv/bin/python
