@@ -17,3 +17,5 @@ $C compare $T/cma_hexapod_tight/beta=0.85 $T/cma_hexapod_tight/beta=0.9 \
   $T/oracle_hexapod_tight/beta=0.85 $T/oracle_hexapod_tight/beta=0.9 \
   $T/oracle_hexapod_tight/beta=0.93 $T/oracle_hexapod_tight/beta=0.95 \
   --out $R/tight_cma > /dev/null
+$C sweep configs/sweep_bodies_tight_long.yaml --max-parallel 1
+$C compare runs/bodies_tight_long/cma_hexapod_tight_393k/beta=0.95 --out $R/tight_cma_393k > /dev/null
