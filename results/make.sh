@@ -8,6 +8,8 @@ C=.venv/bin/creep
 sh results/experiment/make.sh
 sh results/hexapod/make.sh
 sh results/insects/make.sh
+# Gaits that follow the body (issue 26; results/bodies/README.md, docs/bodies.md)
+sh results/bodies/make.sh
 # MuJoCo physics (issue 14; docs/physics.md): optimal gaits walked, Theorem 1 probes,
 # the validity map, the physics reward against the kinematic one
 P=.venv/bin/python
