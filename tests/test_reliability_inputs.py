@@ -58,7 +58,10 @@ def test_margin_refuses_too_many_legs_at_once(
     f.write_text(json.dumps(_gait_of(n)))
     t0 = time.perf_counter()
     rc, _, err = _run(["margin", str(f)], capsys)
-    _one_line_error(rc, err, f"at most {MAX_LEGS}", "MAX_LEGS")
+    if f.stat().st_size > 1_000_000:  # the guarded reader refuses the file before its legs
+        _one_line_error(rc, err, "many.json", "larger than 1,000,000 bytes")
+    else:
+        _one_line_error(rc, err, f"at most {MAX_LEGS}", "MAX_LEGS")
     assert time.perf_counter() - t0 < 30  # before: 1000 legs never finished
 
 
