@@ -47,7 +47,7 @@ def test_legacy_run_evaluates(tmp_path: Path, name: str) -> None:
 
 def test_legacy_run_compares(tmp_path: Path) -> None:
     (tmp_path / "ppo").mkdir()
-    run = _run_folder("legacy_run", tmp_path / "ppo" / "seed_0")
+    _run_folder("legacy_run", tmp_path / "ppo" / "seed_0")
     shutil.rmtree(tmp_path / "ppo" / "seed_0_trained")
     assert main(["compare", str(tmp_path / "ppo"), "--out", str(tmp_path / "cmp")]) == 0
     assert any((tmp_path / "cmp").iterdir())
